@@ -1,0 +1,40 @@
+# The two commands: `make figures` (render every thesis figure) and `make test`.
+# Each bootstraps what it needs: system packages, then .venv with the package installed editable.
+PY      := .venv/bin/python
+STAMP   := .venv/.installed
+SYSDEPS := .venv/.sysdeps
+
+.PHONY: figures test lint format goldens bench-harness clean
+
+figures: $(STAMP)
+	.venv/bin/raymarch figures -o out/figures
+
+test: $(STAMP)
+	.venv/bin/ruff check harness tests
+	.venv/bin/ruff format --check harness tests
+	$(PY) -m pytest -q
+
+lint: $(STAMP)
+	.venv/bin/ruff check harness tests
+
+format: $(STAMP)
+	.venv/bin/ruff format harness tests
+
+goldens: $(STAMP)
+	$(PY) -m pytest -q tests/test_golden.py --update-goldens
+
+bench-harness: $(STAMP)
+	.venv/bin/raymarch bench-harness
+
+$(SYSDEPS): scripts/install-system-deps.sh
+	./scripts/install-system-deps.sh
+	@mkdir -p .venv && touch $@
+
+$(STAMP): pyproject.toml $(SYSDEPS)
+	test -x $(PY) || python3 -m venv .venv
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	touch $@
+
+clean:
+	rm -rf out .pytest_cache

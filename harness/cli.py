@@ -1,0 +1,131 @@
+"""`raymarch`: a thin command line over the harness's functions.
+
+Exit codes: 0 done; 1 shader, compile or render error (message names file:line); 2 bad usage;
+130 interrupted (Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .errors import HarnessError, UsageError
+from .render import FrameSettings
+from .worker import DEFAULT_TIMEOUT
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # argparse's own exit code for bad usage is 2 already
+        self.print_usage(sys.stderr)
+        self.exit(2, f"raymarch: error: {message}\n")
+
+
+def _add_shader_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("-D", dest="defines", action="append", default=[], metavar="NAME[=VALUE]",
+                   help="define a macro before the shader (repeatable)")
+    p.add_argument("-I", dest="include_dirs", action="append", default=[], metavar="DIR",
+                   help="extra folder to search for #include files (repeatable)")
+    p.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
+                   help=f"abandon a render after S seconds (default {DEFAULT_TIMEOUT:g})")
+
+
+def _add_frame_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--size", nargs=2, type=int, default=[640, 360], metavar=("W", "H"))
+    p.add_argument("--time", type=float, default=0.0, help="iTime in seconds")
+    p.add_argument("--frame", type=int, default=0, help="iFrame")
+    p.add_argument("--mouse", nargs=4, type=float, default=[0, 0, 0, 0], metavar=("X", "Y", "Z", "W"),
+                   help="iMouse in pixels")
+    p.add_argument("--ssaa", type=int, default=1, metavar="N", help="render N times larger, average down")
+
+
+def _frame_settings(args) -> FrameSettings:
+    return FrameSettings(
+        width=args.size[0], height=args.size[1], time=args.time, frame=args.frame,
+        mouse=tuple(args.mouse), ssaa=args.ssaa,
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="raymarch", description="Render and check the ray-marching shader collection.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    r = sub.add_parser("render", help="render a Shadertoy Image shader to PNG or EXR")
+    r.add_argument("shader", type=Path)
+    r.add_argument("-o", "--output", required=True, type=Path,
+                   help="output .png (8-bit, as the site shows it) or .exr (raw float32); "
+                        "with --frames, a name with a %%04d-style field")
+    _add_frame_options(r)
+    r.add_argument("--frames", type=int, default=1, metavar="N", help="render N frames of a sequence")
+    r.add_argument("--fps", type=float, default=30.0, metavar="F", help="frame rate of a sequence")
+    _add_shader_options(r)
+
+    sub.add_parser("info", help="print the renderer, GL version and limits")
+
+    f = sub.add_parser("figures", help="render every figure of the thesis and an index page")
+    f.add_argument("-o", "--output", type=Path, default=Path("out/figures"), metavar="DIR")
+    f.add_argument("--only", action="append", default=[], metavar="NAME",
+                   help="render only figures whose name contains NAME (repeatable)")
+
+    b = sub.add_parser("bench-harness", help="time the harness itself against the draw (and wgpu-shadertoy)")
+    b.add_argument("--repeats", type=int, default=7)
+    b.add_argument("--size", nargs=2, type=int, default=[640, 360], metavar=("W", "H"))
+    b.add_argument("-o", "--output", type=Path, default=Path("out/bench-harness"), metavar="DIR")
+    return parser
+
+
+def _cmd_render(args) -> int:
+    from .cli_render import render_command
+
+    return render_command(args, _frame_settings(args))
+
+
+def _cmd_info(args) -> int:
+    from .session import Session
+
+    with Session() as s:
+        for key, value in s.info().items():
+            print(f"{key:18} {value}")
+    return 0
+
+
+def _cmd_figures(args) -> int:
+    from .figures import render_figures
+
+    render_figures(args.output, only=args.only)
+    return 0
+
+
+def _cmd_bench_harness(args) -> int:
+    from .bench_harness import run_bench_harness
+
+    run_bench_harness(args.output, tuple(args.size), args.repeats)
+    return 0
+
+
+COMMANDS = {
+    "render": _cmd_render,
+    "info": _cmd_info,
+    "figures": _cmd_figures,
+    "bench-harness": _cmd_bench_harness,
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except UsageError as exc:
+        print(f"raymarch: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except HarnessError as exc:
+        print(f"raymarch: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("raymarch: interrupted; no partial output was written", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

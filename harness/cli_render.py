@@ -1,0 +1,51 @@
+"""`raymarch render`: one image, or a sequence with iTime/iFrame/iTimeDelta advancing as on the site."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from tqdm import tqdm
+
+from .errors import UsageError
+from .image import check_output_path, write_image
+from .render import FrameSettings
+from .session import Session, load_program
+
+_FRAME_FIELD = re.compile(r"%0?\d*d")
+
+
+def sequence_paths(pattern: Path, count: int) -> list[Path]:
+    """Expand `out/frame-%04d.png` into `count` paths; refuse a pattern without exactly one field."""
+    fields = _FRAME_FIELD.findall(str(pattern))
+    if len(fields) != 1:
+        raise UsageError(
+            f"--frames {count} needs an output name with one %04d-style field, e.g. out/frame-%04d.png "
+            f"(got {pattern})"
+        )
+    return [Path(str(pattern) % i) for i in range(count)]
+
+
+def render_command(args, settings: FrameSettings) -> int:
+    if args.frames < 1:
+        raise UsageError(f"--frames {args.frames}: must be 1 or more")
+    if args.fps <= 0:
+        raise UsageError(f"--fps {args.fps}: must be positive")
+    check_output_path(args.output)
+    if args.frames == 1 and _FRAME_FIELD.search(str(args.output)) is None:
+        outputs = [args.output]
+    else:
+        outputs = sequence_paths(args.output, args.frames)
+    program = load_program(args.shader, args.defines, args.include_dirs)
+    with Session(timeout=args.timeout) as session:
+        frames = range(len(outputs))
+        if len(outputs) > 1:
+            frames = tqdm(frames, desc="frames", unit="frame")
+        for i in frames:
+            result = session.render(program, settings.at_frame(i, args.fps) if len(outputs) > 1 else settings)
+            write_image(outputs[i], result.image)
+    if len(outputs) == 1:
+        print(outputs[0])
+    else:
+        print(f"{len(outputs)} frames: {outputs[0]} .. {outputs[-1]}")
+    return 0

@@ -1,0 +1,71 @@
+"""The one manifest (`shaders/manifest.toml`) that drives figures, goldens and export.
+
+Each `[[figure]]` entry names a shader, the defines that select its view, and the frame to render.
+`raymarch figures` renders every entry at `size`; the golden tests render every entry with
+`golden = true` at `golden_size` (small, so the suite stays fast) and compare with
+`golden/<name>.png`.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import HarnessError
+from .preprocess import REPO_ROOT
+from .render import FrameSettings
+
+MANIFEST_PATH = REPO_ROOT / "shaders" / "manifest.toml"
+GOLDEN_DIR = REPO_ROOT / "golden"
+
+
+@dataclass(frozen=True)
+class Figure:
+    name: str  # file stem: fig-NN-<slug> for thesis figures, <chapter>-<slug> for the others
+    shader: str  # path relative to the repo root
+    caption: str
+    figure: int = 0  # the thesis's figure number; 0 for pictures the thesis does not number
+    defines: dict[str, str] = field(default_factory=dict)
+    size: tuple[int, int] = (640, 360)
+    golden_size: tuple[int, int] = (320, 180)
+    time: float = 0.0
+    frame: int = 0
+    golden: bool = True
+
+    @property
+    def shader_path(self) -> Path:
+        return REPO_ROOT / self.shader
+
+    @property
+    def golden_path(self) -> Path:
+        return GOLDEN_DIR / f"{self.name}.png"
+
+    def settings(self, golden: bool = False) -> FrameSettings:
+        w, h = self.golden_size if golden else self.size
+        return FrameSettings(width=w, height=h, time=self.time, frame=self.frame)
+
+
+def load_manifest(path: Path = MANIFEST_PATH) -> list[Figure]:
+    """Read the manifest in its order (thesis order), checking names are unique and shaders exist."""
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise HarnessError(f"{path}: {exc}") from exc
+    figures: list[Figure] = []
+    for i, entry in enumerate(data.get("figure", [])):
+        try:
+            size = tuple(entry.pop("size", (640, 360)))
+            golden_size = tuple(entry.pop("golden_size", (size[0] // 2, size[1] // 2)))
+            defines = {k: str(v) for k, v in entry.pop("defines", {}).items()}
+            fig = Figure(size=size, golden_size=golden_size, defines=defines, **entry)
+        except TypeError as exc:
+            raise HarnessError(f"{path}: [[figure]] entry {i + 1}: {exc}") from exc
+        if not fig.shader_path.is_file():
+            raise HarnessError(f"{path}: figure {fig.name}: shader {fig.shader} not found")
+        figures.append(fig)
+    names = [f.name for f in figures]
+    dupes = sorted({n for n in names if names.count(n) > 1})
+    if dupes:
+        raise HarnessError(f"{path}: figure names used twice: {', '.join(dupes)}")
+    return figures

@@ -1,0 +1,177 @@
+"""Shader preprocessing: `#include "path"`, `-D` defines, and a map from output lines to source lines.
+
+GLSL has no `#include`. This module inlines them (each file once, like `#pragma once`), refuses
+cycles and files outside the include roots, and records for every line of the result the file and
+line it came from, so compiler messages can be reported against the original files.
+
+Why a line map instead of trusting `#line`: Mesa 22 honours the line number of `#line L S` but
+prints source-string 0 in its messages whatever S is (measured on llvmpipe), so after an include
+the driver's "0:12" cannot tell which file line 12 belongs to. The harness therefore compiles the
+flattened text without `#line` and maps each reported line back through `line_map`.
+`Source.with_line_directives()` still produces the `#line L S` form for tools that honour it
+(glslangValidator), with `files` giving the meaning of each S.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import ShaderError
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+
+_INCLUDE = re.compile(r'^\s*#\s*include\s+(?:"([^"]*)"|<([^>]*)>)\s*(?://.*)?$')
+_DEFINE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class Origin:
+    """Where one line of preprocessed text came from."""
+
+    path: str  # as shown to the user: relative to the repo root when inside it
+    line: int  # 1-based
+
+    def __str__(self) -> str:
+        return f"{self.path}:{self.line}"
+
+
+@dataclass
+class Source:
+    """Preprocessed shader text and, line by line, where each line came from."""
+
+    text: str
+    line_map: list[Origin]
+    files: list[str] = field(default_factory=list)  # every file read, in first-include order
+    main_path: str = ""
+
+    def origin(self, line: int) -> Origin | None:
+        """Origin of 1-based `line` of `text`, or None for lines the harness generated."""
+        if 1 <= line <= len(self.line_map):
+            return self.line_map[line - 1]
+        return None
+
+    def with_line_directives(self) -> str:
+        """The text with `#line L S` before each run of lines from one file (S indexes `files`)."""
+        out: list[str] = []
+        prev: Origin | None = None
+        for text_line, org in zip(self.text.split("\n"), self.line_map, strict=True):
+            if org.path and (prev is None or org.path != prev.path or org.line != prev.line + 1):
+                out.append(f"#line {org.line} {self.files.index(org.path)}")
+            out.append(text_line)
+            prev = org
+        return "\n".join(out)
+
+
+def display_path(path: Path) -> str:
+    """A path as messages show it: relative to the repo root when inside it."""
+    try:
+        return str(path.resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        return str(path)
+
+
+def parse_define(spec: str) -> tuple[str, str]:
+    """`NAME` or `NAME=VALUE` (the `-D` syntax) into (name, value); `NAME` means value 1."""
+    name, _, value = spec.partition("=")
+    name = name.strip()
+    if not _DEFINE_NAME.match(name):
+        raise ShaderError(f"-D {spec!r}: {name!r} is not a valid macro name")
+    return name, (value.strip() if "=" in spec else "1")
+
+
+def normalize_defines(defines: dict[str, str] | list[str] | None) -> dict[str, str]:
+    """Accept a dict or a list of `-D` strings; return an ordered dict name -> value."""
+    if defines is None:
+        return {}
+    if isinstance(defines, dict):
+        return {str(k): str(v) for k, v in defines.items()}
+    return dict(parse_define(d) for d in defines)
+
+
+class _Includer:
+    def __init__(self, main_dir: Path, include_dirs: list[Path]):
+        # Roots: the main shader's folder, then -I folders, then the repo root.
+        self.roots = [main_dir.resolve()] + [d.resolve() for d in include_dirs] + [REPO_ROOT]
+        self.seen: set[Path] = set()
+        self.lines: list[str] = []
+        self.origins: list[Origin] = []
+        self.files: list[str] = []
+
+    def resolve(self, name: str, including: Path, where: Origin) -> Path:
+        for base in [including.parent, *self.roots]:
+            candidate = (base / name).resolve()
+            if candidate.is_file():
+                if not any(candidate == r or r in candidate.parents for r in self.roots):
+                    roots = ", ".join(str(r) for r in self.roots)
+                    raise ShaderError(
+                        f'{where}: #include "{name}" resolves to {candidate}, outside the include '
+                        f"roots ({roots}); add its folder with -I DIR if that is intended"
+                    )
+                return candidate
+        including_dir = including.parent
+        searched = ", ".join(str(b) for b in dict.fromkeys([including_dir, *self.roots]))
+        raise ShaderError(f'{where}: #include "{name}": file not found (searched {searched})')
+
+    def add(self, path: Path, chain: list[Path]) -> None:
+        path = path.resolve()
+        if path in chain:
+            cycle = " -> ".join(display_path(p) for p in [*chain[chain.index(path) :], path])
+            raise ShaderError(f"include cycle: {cycle}")
+        if path in self.seen:
+            return
+        self.seen.add(path)
+        shown = display_path(path)
+        self.files.append(shown)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise ShaderError(f"{shown}: not UTF-8 text ({exc})") from exc
+        for number, line in enumerate(text.splitlines(), start=1):
+            m = _INCLUDE.match(line)
+            if m:
+                name = m.group(1) if m.group(1) is not None else m.group(2)
+                target = self.resolve(name, path, Origin(shown, number))
+                self.add(target, [*chain, path])
+            else:
+                self.lines.append(line)
+                self.origins.append(Origin(shown, number))
+
+
+def preprocess_file(
+    path: str | Path,
+    include_dirs: list[str | Path] | None = None,
+    defines: dict[str, str] | list[str] | None = None,
+) -> Source:
+    """Read `path`, inline its includes and put `-D` defines in front. Raises ShaderError."""
+    path = Path(path)
+    if not path.is_file():
+        hint = " (it is a folder)" if path.is_dir() else ""
+        raise ShaderError(f"{path}: shader file not found{hint}")
+    includer = _Includer(path.parent, [Path(d) for d in include_dirs or []])
+    header = [f"#define {k} {v}" for k, v in normalize_defines(defines).items()]
+    includer.add(path, [])
+    lines = header + includer.lines
+    origins = [Origin("<-D>", i + 1) for i in range(len(header))] + includer.origins
+    return Source("\n".join(lines), origins, includer.files, display_path(path))
+
+
+def preprocess_string(
+    text: str,
+    name: str = "<string>",
+    include_dirs: list[str | Path] | None = None,
+    defines: dict[str, str] | list[str] | None = None,
+) -> Source:
+    """Preprocess shader text that is not in a file (tests, tools); includes resolve from the roots."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp_path = Path(tmp) / "shader.glsl"
+        tmp_path.write_text(text, encoding="utf-8")
+        src = preprocess_file(tmp_path, include_dirs, defines)
+    shown = display_path(tmp_path)
+    src.line_map = [Origin(name, o.line) if o.path == shown else o for o in src.line_map]
+    src.files = [name if f == shown else f for f in src.files]
+    src.main_path = name
+    return src

@@ -1,0 +1,110 @@
+"""The Shadertoy contract: the site's prologue, its `main()` wrapper, and compiler-log rewriting.
+
+The Image pass on shadertoy.com compiles, as WebGL2 GLSL ES 3.00:
+    header (version, precisions, HW_PERFORMANCE, uniforms) + [Common tab] + Image tab + footer
+where the footer is a `main()` that calls `mainImage(color, gl_FragCoord.xy)` and writes alpha 1.
+This module reproduces that text, so a shader that compiles here compiles there and vice versa.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from .errors import ShaderError
+from .preprocess import Origin, Source
+
+PROLOGUE = """#version 300 es
+#ifdef GL_ES
+precision highp float;
+precision highp int;
+precision mediump sampler3D;
+#endif
+#define HW_PERFORMANCE 1
+uniform vec3      iResolution;
+uniform float     iTime;
+uniform float     iChannelTime[4];
+uniform vec4      iMouse;
+uniform vec4      iDate;
+uniform float     iSampleRate;
+uniform vec3      iChannelResolution[4];
+uniform int       iFrame;
+uniform float     iTimeDelta;
+uniform float     iFrameRate;
+uniform sampler2D iChannel0;
+uniform sampler2D iChannel1;
+uniform sampler2D iChannel2;
+uniform sampler2D iChannel3;
+out vec4 shadertoy_out_color;
+"""
+
+FOOTER = """
+void main( void )
+{
+    shadertoy_out_color = vec4(1.0,1.0,1.0,1.0);
+    vec4 color = vec4(0.0,0.0,0.0,1.0);
+    mainImage( color, gl_FragCoord.xy );
+    color.w = 1.0;
+    shadertoy_out_color = color;
+}
+"""
+
+VERTEX_SHADER = """#version 300 es
+in vec2 in_pos;
+void main() { gl_Position = vec4(in_pos, 0.0, 1.0); }
+"""
+
+_MAIN_IMAGE = re.compile(r"\bvoid\s+mainImage\s*\(")
+_COMMENTS = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
+# Mesa: "0:12(7): error: ..."; ANGLE/glslang: "ERROR: 0:12: ..."; some drivers "0(12) : error".
+_LOG_LOCATION = re.compile(r"(?P<src>\d+)(?::(?P<line>\d+)\((?P<col>\d+)\)|:(?P<line2>\d+)|\((?P<line3>\d+)\))")
+
+
+@dataclass
+class Program:
+    """Full fragment source as compiled, and the map from its lines back to the user's files."""
+
+    fragment: str
+    source: Source
+    first_user_line: int  # 1-based line of `fragment` where the user's text starts
+
+    def origin(self, line: int) -> Origin | None:
+        return self.source.origin(line - self.first_user_line + 1)
+
+    def rewrite_log(self, log: str) -> str:
+        """Replace driver locations (`0:12(7)`) with the user's `path:line:col`."""
+
+        def repl(m: re.Match[str]) -> str:
+            line = int(m.group("line") or m.group("line2") or m.group("line3"))
+            org = self.origin(line)
+            if org is None:
+                where = "<shadertoy prologue>" if line < self.first_user_line else "<shadertoy main()>"
+                return f"{where}:{line}"
+            col = m.group("col")
+            return f"{org}:{col}" if col else str(org)
+
+        out = []
+        for raw in log.splitlines():
+            line = raw.strip()
+            if not line or line in {"GLSL Compiler failed", "fragment_shader", "vertex_shader"}:
+                continue
+            if set(line) == {"="}:
+                continue
+            out.append(_LOG_LOCATION.sub(repl, line, count=1))
+        return "\n".join(out)
+
+
+def check_main_image(source: Source) -> None:
+    """Fail early, with the file named, when the shader has no `mainImage` to call."""
+    if not _MAIN_IMAGE.search(_COMMENTS.sub("", source.text)):
+        raise ShaderError(
+            f"{source.main_path}: no `void mainImage(out vec4 fragColor, in vec2 fragCoord)` found; "
+            "a Shadertoy Image shader must define it"
+        )
+
+
+def build_program(source: Source) -> Program:
+    """Wrap preprocessed user text in the site's prologue and footer."""
+    check_main_image(source)
+    first = PROLOGUE.count("\n") + 1
+    return Program(PROLOGUE + source.text + "\n" + FOOTER, source, first)

@@ -1,0 +1,83 @@
+// Chapter 2.1-2.2: traversing the canvas and tracing the ray.
+//
+// Algorithm 1 (canvas traversal) as a fragment shader: the GPU runs mainImage once per pixel, so
+// the two nested loops of the pseudocode disappear and fragCoord is the loop variable. Each pixel
+// shoots a ray from the camera at (0,0,1) through its point on the canvas at z = 0 (Code 1).
+// Algorithm 2 (TraceRay) intersects the ray with every object analytically and keeps the closest.
+//
+// The scene: a black background, a large white sphere below the camera as the ground, and a
+// smaller red sphere above it, lit by one directional light with Lambert's cosine law.
+// Ray-sphere intersection: the quadratic |o + t d - c|^2 = r^2 with |d| = 1, in the numerically
+// stable half-b form (scratchapixel, "A Minimal Ray-Tracer: Ray-Sphere Intersection").
+//
+// Paste into Shadertoy as it is: it includes nothing.
+
+// View: 0 = Lambert-shaded (the chapter's picture), 1 = albedo only (what GetHitColor returns
+// in 2.2 before lighting is introduced).
+#ifndef VIEW
+#define VIEW 0
+#endif
+
+struct Ray { vec3 origin; vec3 direction; };
+struct Sphere { vec3 center; float radius; vec3 albedo; };
+struct Hit { bool isHit; float distance; vec3 position; vec3 normal; vec3 albedo; };
+
+const int SPHERE_COUNT = 2;
+const float RAY_HIT_INFINITY = 1e30;
+const vec3 BACKGROUND_COLOR = vec3(0.0);
+const vec3 LIGHT_DIRECTION = vec3(0.57735027, 0.57735027, 0.57735027); // normalize(1,1,1)
+
+// The thesis scene; chapter 2.3 (02_sphere_tracing.glsl) marches the same spheres.
+Sphere sceneSphere(int i) {
+    if (i == 0) return Sphere(vec3(0.0, -101.0, -4.0), 100.0, vec3(1.0));      // the ground
+    return Sphere(vec3(0.0, 0.0, -4.0), 1.0, vec3(1.0, 0.1, 0.1));             // the red ball
+}
+
+// Nearest t > 0 where the ray meets the sphere, or RAY_HIT_INFINITY.
+float intersectSphere(Ray ray, Sphere s) {
+    vec3 oc = ray.origin - s.center;
+    float b = dot(oc, ray.direction);              // half of the quadratic's b, since |d| = 1
+    float c = dot(oc, oc) - s.radius * s.radius;
+    float disc = b * b - c;
+    if (disc < 0.0) return RAY_HIT_INFINITY;
+    float root = sqrt(disc);
+    float t = -b - root;                           // the near root first
+    if (t <= 0.0) t = -b + root;                   // the camera is inside the sphere
+    return t > 0.0 ? t : RAY_HIT_INFINITY;
+}
+
+// Algorithm 2: test every object, keep the closest hit.
+Hit traceRay(Ray ray) {
+    Hit closest = Hit(false, RAY_HIT_INFINITY, vec3(0.0), vec3(0.0), vec3(0.0));
+    for (int i = 0; i < SPHERE_COUNT; i++) {
+        Sphere s = sceneSphere(i);
+        float t = intersectSphere(ray, s);
+        if (t < closest.distance) {
+            vec3 p = ray.origin + t * ray.direction;
+            closest = Hit(true, t, p, normalize(p - s.center), s.albedo);
+        }
+    }
+    return closest;
+}
+
+vec3 getHitColor(Hit hit) {
+#if VIEW == 1
+    return hit.albedo;
+#else
+    float lambert = max(dot(hit.normal, LIGHT_DIRECTION), 0.0);
+    return hit.albedo * lambert;
+#endif
+}
+
+void mainImage(out vec4 fragColor, in vec2 fragCoord)
+{
+    // Algorithm 1, line 4: centre the canvas and divide by its height to keep the aspect ratio.
+    vec2 uv = (fragCoord - 0.5 * iResolution.xy) / iResolution.y;
+
+    vec3 rayOrigin = vec3(0.0, 0.0, 1.0);
+    vec3 rayDirection = normalize(vec3(uv, 0.0) - rayOrigin);
+    Hit hit = traceRay(Ray(rayOrigin, rayDirection));
+
+    vec3 color = hit.isHit ? getHitColor(hit) : BACKGROUND_COLOR;
+    fragColor = vec4(color, 1.0);
+}
