@@ -19,9 +19,10 @@ class Tolerance:
       of transcendental functions, which moves a handful of pixels along silhouettes and edges by
       one or two 8-bit levels, rarely more. Measured here: the same render twice is bit-identical;
       renders on other llvmpipe builds differ mostly by 1-2 levels at edges.
-    - A moved object (even by 2-3 pixels) or a changed colour must fail. A 3-pixel shift of the
-      chapter-1 sphere changes ~1.5% of pixels by more than `level`, and a colour change of 10%
-      drops PSNR below 35 dB; both fail the defaults below (tests/test_compare.py shows it).
+    - A moved object or a changed colour must fail. Measured on the chapter-1 golden (320x180):
+      a 1-pixel shift gives PSNR 32.9 dB, a 3-pixel shift 28.0 dB and 0.83% bad pixels; scaling
+      red by 0.9 gives 33.0 dB. All fail the 40 dB floor below (tests/test_compare.py shows it);
+      scaling red by 0.97 (43.4 dB, max diff 8/255) passes: below what a viewer notices.
     """
 
     min_psnr: float = 40.0  # dB, on the 8-bit images

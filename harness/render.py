@@ -151,8 +151,9 @@ class Renderer:
         for name, value in values.items():
             if name in prog:  # the compiler drops uniforms the shader never reads: not an error
                 uniform = prog[name]
-                if isinstance(value, list):
-                    uniform.value = value if uniform.array_length > 1 else value[0]
+                if isinstance(value, list):  # the compiler may shorten an array to what is read
+                    n = uniform.array_length
+                    uniform.value = value[:n] if n > 1 else value[0]
                 else:
                     uniform.value = value
         for unit in range(4):
@@ -185,6 +186,7 @@ class Renderer:
         prog, vao = self.program(program)
         w, h = s.width * s.ssaa, s.height * s.ssaa
         textures = self._channel_textures(s.channels)
+        _ = self.ctx.error  # reading the error flag clears one a failed render may have left
         fbo = self._framebuffer(w, h)
         try:
             self._set_uniforms(prog, s, w, h, textures)

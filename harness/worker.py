@@ -92,7 +92,8 @@ class RenderWorker:
         to_child_r, to_child_w = os.pipe()
         from_child_r, from_child_w = os.pipe()
         self._proc = subprocess.Popen(
-            [sys.executable, "-m", "harness.worker", str(to_child_r), str(from_child_w)],
+            # The parent's pid on the command line lets tools find a worker left behind.
+            [sys.executable, "-m", "harness.worker", str(to_child_r), str(from_child_w), str(os.getpid())],
             pass_fds=(to_child_r, from_child_w),
             stdin=subprocess.DEVNULL,
         )

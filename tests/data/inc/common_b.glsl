@@ -1,0 +1,4 @@
+#ifndef COMMON_B
+#define COMMON_B
+float bValue() { return 0.5; }
+#endif

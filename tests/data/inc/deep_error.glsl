@@ -1,0 +1,3 @@
+#include "sub/a.glsl"
+#include "sub/broken.glsl"
+void mainImage(out vec4 c, in vec2 f) { c = vec4(broken()); }

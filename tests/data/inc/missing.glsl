@@ -1,0 +1,3 @@
+// line 1
+#include "nowhere.glsl"
+void mainImage(out vec4 c, in vec2 f) { c = vec4(1.0); }

@@ -1,0 +1,111 @@
+"""The `raymarch` command: outputs, sequences, exit codes and messages for bad input, Ctrl-C."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from harness.image import read_image
+from harness.preprocess import REPO_ROOT
+
+DATA = Path(__file__).parent / "data"
+CHAPTER1 = REPO_ROOT / "shaders" / "01_canvas_traversal.glsl"
+
+
+def raymarch(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "harness.cli", *map(str, args)],
+        capture_output=True, text=True, timeout=timeout, cwd=REPO_ROOT,
+    )  # fmt: skip
+
+
+def test_render_png_and_exr(tmp_path):
+    r = raymarch("render", CHAPTER1, "-o", tmp_path / "a.exr", "--size", 32, 18)
+    assert r.returncode == 0, r.stderr
+    img = read_image(tmp_path / "a.exr")
+    assert img.shape == (18, 32, 4)
+    assert img[0, 0, :3].tolist() == [0, 0, 0]  # black sky at the top left
+    assert img[-1, 16, 0] > 0.3  # lit white ground at the bottom
+    assert raymarch("render", CHAPTER1, "-o", tmp_path / "a.png", "--size", 32, 18).returncode == 0
+    assert read_image(tmp_path / "a.png").shape == (18, 32, 4)
+
+
+def test_defines_reach_the_shader(tmp_path):
+    r = raymarch("render", CHAPTER1, "-o", tmp_path / "v.exr", "--size", 32, 18, "-D", "VIEW=1")
+    assert r.returncode == 0, r.stderr
+    assert read_image(tmp_path / "v.exr")[-1, 16, 0] == 1.0  # albedo view: pure white ground
+
+
+def test_sequence_writes_numbered_frames(tmp_path):
+    shader = tmp_path / "t.glsl"
+    shader.write_text("void mainImage(out vec4 c, in vec2 f){ c = vec4(iTime, float(iFrame), iTimeDelta, 1.0); }")
+    r = raymarch("render", shader, "-o", tmp_path / "f-%04d.exr", "--size", 2, 2, "--frames", 3, "--fps", 4,
+                 "--time", 1, "--frame", 5)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    values = [read_image(tmp_path / f"f-{i:04d}.exr")[0, 0, :3].tolist() for i in range(3)]
+    assert values == [[1.0, 5.0, 0.25], [1.25, 6.0, 0.25], [1.5, 7.0, 0.25]]
+
+
+def test_exit_codes_and_messages(tmp_path):
+    out = tmp_path / "x.png"
+    cases = [
+        (["render", DATA / "missing.glsl", "-o", out], 1, "shader file not found"),
+        (["render", DATA / "inc" / "cycle_a.glsl", "-o", out], 1, "include cycle"),
+        (["render", DATA / "inc" / "deep_error.glsl", "-o", out], 1, "tests/data/inc/sub/broken.glsl:4:"),
+        (["render", CHAPTER1, "-o", out, "--size", 0, 5], 2, "must be at least 1"),
+        (["render", CHAPTER1, "-o", out, "--size", -3, 5], 2, "must be at least 1"),
+        (["render", CHAPTER1, "-o", out, "--size", 99999, 5], 2, "at most 16384x16384"),
+        (["render", CHAPTER1, "-o", tmp_path / "x.jpg"], 2, "use .png or .exr"),
+        (["render", CHAPTER1, "-o", out, "--frames", 3], 2, "%04d-style field"),
+        (["render", CHAPTER1], 2, "-o/--output"),
+        (["frobnicate"], 2, "invalid choice"),
+    ]
+    nomain = tmp_path / "nomain.glsl"
+    nomain.write_text("float f() { return 1.0; }\n")
+    cases.append((["render", nomain, "-o", out], 1, "no `void mainImage"))
+    for args, code, message in cases:
+        r = raymarch(*args)
+        assert r.returncode == code, (args, r.returncode, r.stderr)
+        assert message in r.stderr, (args, r.stderr)
+    assert not out.exists()
+
+
+def test_timeout_exits_1_and_writes_nothing(tmp_path):
+    shader = tmp_path / "slow.glsl"
+    shader.write_text((Path(__file__).parent / "test_render.py").read_text().split('ENDLESS = """')[1].split('"""')[0])
+    r = raymarch("render", shader, "-o", tmp_path / "s.png", "--size", 1024, 1024, "--timeout", 2)
+    assert r.returncode == 1 and "no result after 2 s" in r.stderr
+    assert not (tmp_path / "s.png").exists()
+
+
+def test_ctrl_c_stops_cleanly(tmp_path):
+    shader = tmp_path / "slow.glsl"
+    shader.write_text((Path(__file__).parent / "test_render.py").read_text().split('ENDLESS = """')[1].split('"""')[0])
+    good = tmp_path / "s.png"
+    good.write_bytes(b"previous good file")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "harness.cli", "render", str(shader), "-o", str(good), "--size", "1024", "1024"],
+        cwd=REPO_ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    time.sleep(2.0)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=20)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err
+    assert good.read_bytes() == b"previous good file"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.png", "slow.glsl"]
+    leftover = subprocess.run(["pgrep", "-f", f"harness.worker [0-9]+ [0-9]+ {proc.pid}$"], capture_output=True)
+    assert leftover.returncode != 0
+
+
+def test_info_prints_the_renderer():
+    r = raymarch("info")
+    assert r.returncode == 0
+    assert "renderer" in r.stdout and "max_framebuffer" in r.stdout and np.char.isnumeric(
+        r.stdout.split("max_framebuffer")[1].split()[0]
+    )
