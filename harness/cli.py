@@ -22,27 +22,54 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _add_shader_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("-D", dest="defines", action="append", default=[], metavar="NAME[=VALUE]",
-                   help="define a macro before the shader (repeatable)")
-    p.add_argument("-I", dest="include_dirs", action="append", default=[], metavar="DIR",
-                   help="extra folder to search for #include files (repeatable)")
-    p.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
-                   help=f"abandon a render after S seconds (default {DEFAULT_TIMEOUT:g})")
+    p.add_argument(
+        "-D",
+        dest="defines",
+        action="append",
+        default=[],
+        metavar="NAME[=VALUE]",
+        help="define a macro before the shader (repeatable)",
+    )
+    p.add_argument(
+        "-I",
+        dest="include_dirs",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="extra folder to search for #include files (repeatable)",
+    )
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=DEFAULT_TIMEOUT,
+        metavar="S",
+        help=f"abandon a render after S seconds (default {DEFAULT_TIMEOUT:g})",
+    )
 
 
 def _add_frame_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--size", nargs=2, type=int, default=[640, 360], metavar=("W", "H"))
     p.add_argument("--time", type=float, default=0.0, help="iTime in seconds")
     p.add_argument("--frame", type=int, default=0, help="iFrame")
-    p.add_argument("--mouse", nargs=4, type=float, default=[0, 0, 0, 0], metavar=("X", "Y", "Z", "W"),
-                   help="iMouse in pixels")
+    p.add_argument(
+        "--mouse",
+        nargs=4,
+        type=float,
+        default=[0, 0, 0, 0],
+        metavar=("X", "Y", "Z", "W"),
+        help="iMouse in pixels",
+    )
     p.add_argument("--ssaa", type=int, default=1, metavar="N", help="render N times larger, average down")
 
 
 def _frame_settings(args) -> FrameSettings:
     return FrameSettings(
-        width=args.size[0], height=args.size[1], time=args.time, frame=args.frame,
-        mouse=tuple(args.mouse), ssaa=args.ssaa,
+        width=args.size[0],
+        height=args.size[1],
+        time=args.time,
+        frame=args.frame,
+        mouse=tuple(args.mouse),
+        ssaa=args.ssaa,
     )
 
 
@@ -52,9 +79,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     r = sub.add_parser("render", help="render a Shadertoy Image shader to PNG or EXR")
     r.add_argument("shader", type=Path)
-    r.add_argument("-o", "--output", required=True, type=Path,
-                   help="output .png (8-bit, as the site shows it) or .exr (raw float32); "
-                        "with --frames, a name with a %%04d-style field")
+    r.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        type=Path,
+        help="output .png (8-bit, as the site shows it) or .exr (raw float32); "
+        "with --frames, a name with a %%04d-style field",
+    )
     _add_frame_options(r)
     r.add_argument("--frames", type=int, default=1, metavar="N", help="render N frames of a sequence")
     r.add_argument("--fps", type=float, default=30.0, metavar="F", help="frame rate of a sequence")
@@ -64,8 +96,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     f = sub.add_parser("figures", help="render every figure of the thesis and an index page")
     f.add_argument("-o", "--output", type=Path, default=Path("out/figures"), metavar="DIR")
-    f.add_argument("--only", action="append", default=[], metavar="NAME",
-                   help="render only figures whose name contains NAME (repeatable)")
+    f.add_argument(
+        "--only",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="render only figures whose name contains NAME (repeatable)",
+    )
 
     b = sub.add_parser("bench-harness", help="time the harness itself against the draw (and wgpu-shadertoy)")
     b.add_argument("--repeats", type=int, default=7)

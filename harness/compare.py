@@ -76,7 +76,9 @@ def compare_images(actual: np.ndarray, golden: np.ndarray, tol: Tolerance = DEFA
     psnr = float(peak_signal_noise_ratio(g, a, data_range=255))
     win = min(7, a.shape[0], a.shape[1])
     win -= 1 - win % 2  # SSIM needs an odd window no larger than the image
-    ssim = float(structural_similarity(g, a, channel_axis=2, data_range=255, win_size=win)) if win >= 3 else 1.0
+    ssim = (
+        float(structural_similarity(g, a, channel_axis=2, data_range=255, win_size=win)) if win >= 3 else 1.0
+    )
     return Comparison(psnr, ssim, float((diff > tol.level).mean()), int(diff.max()), tol)
 
 

@@ -14,7 +14,9 @@ from .manifest import Figure, load_manifest
 from .session import Session
 
 
-def render_figures(out_dir: Path, only: list[str] | None = None, session: Session | None = None) -> list[Path]:
+def render_figures(
+    out_dir: Path, only: list[str] | None = None, session: Session | None = None
+) -> list[Path]:
     """Render the manifest's figures (those whose name contains any of `only`, if given)."""
     figures = [f for f in load_manifest() if not only or any(o in f.name for o in only)]
     out_dir = Path(out_dir)

@@ -1,7 +1,7 @@
 """The explicit context object that tools and tests share: one render worker, used for many renders.
 
-    with Session() as s:
-        img = s.render_file("shaders/01_canvas_traversal.glsl", FrameSettings(320, 180)).image
+with Session() as s:
+    img = s.render_file("shaders/01_canvas_traversal.glsl", FrameSettings(320, 180)).image
 """
 
 from __future__ import annotations
@@ -35,7 +35,9 @@ class Session:
     def __init__(self, timeout: float = DEFAULT_TIMEOUT):
         self.worker = RenderWorker(timeout)
 
-    def render(self, program: Program, settings: FrameSettings, repeats: int = 1, timeout: float | None = None) -> RenderResult:
+    def render(
+        self, program: Program, settings: FrameSettings, repeats: int = 1, timeout: float | None = None
+    ) -> RenderResult:
         return self.worker.render(program, settings, repeats, timeout)
 
     def render_file(
@@ -50,7 +52,12 @@ class Session:
         return self.render(load_program(path, defines, include_dirs), settings, repeats, timeout)
 
     def render_string(
-        self, text: str, settings: FrameSettings, defines=None, name: str = "<string>", timeout: float | None = None
+        self,
+        text: str,
+        settings: FrameSettings,
+        defines=None,
+        name: str = "<string>",
+        timeout: float | None = None,
     ) -> RenderResult:
         return self.render(program_from_string(text, name, defines), settings, timeout=timeout)
 

@@ -57,7 +57,9 @@ void main() { gl_Position = vec4(in_pos, 0.0, 1.0); }
 _MAIN_IMAGE = re.compile(r"\bvoid\s+mainImage\s*\(")
 _COMMENTS = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
 # Mesa: "0:12(7): error: ..."; ANGLE/glslang: "ERROR: 0:12: ..."; some drivers "0(12) : error".
-_LOG_LOCATION = re.compile(r"(?P<src>\d+)(?::(?P<line>\d+)\((?P<col>\d+)\)|:(?P<line2>\d+)|\((?P<line3>\d+)\))")
+_LOG_LOCATION = re.compile(
+    r"(?P<src>\d+)(?::(?P<line>\d+)\((?P<col>\d+)\)|:(?P<line2>\d+)|\((?P<line3>\d+)\))"
+)
 
 
 @dataclass

@@ -152,4 +152,6 @@ class RenderWorker:
 
 
 if __name__ == "__main__":
-    _serve(_Duplex(Connection(int(sys.argv[1]), writable=False), Connection(int(sys.argv[2]), readable=False)))
+    _serve(
+        _Duplex(Connection(int(sys.argv[1]), writable=False), Connection(int(sys.argv[2]), readable=False))
+    )

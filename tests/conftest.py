@@ -12,7 +12,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "--update-goldens",
         action="store_true",
         default=False,
-        help="re-render golden/*.png from the manifest instead of comparing (look at every one before committing)",
+        help="re-render golden/*.png from the manifest instead of comparing (look at each before committing)",
     )
 
 

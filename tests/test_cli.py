@@ -13,6 +13,8 @@ import numpy as np
 from harness.image import read_image
 from harness.preprocess import REPO_ROOT
 
+from .test_render import ENDLESS
+
 DATA = Path(__file__).parent / "data"
 CHAPTER1 = REPO_ROOT / "shaders" / "01_canvas_traversal.glsl"
 
@@ -43,7 +45,9 @@ def test_defines_reach_the_shader(tmp_path):
 
 def test_sequence_writes_numbered_frames(tmp_path):
     shader = tmp_path / "t.glsl"
-    shader.write_text("void mainImage(out vec4 c, in vec2 f){ c = vec4(iTime, float(iFrame), iTimeDelta, 1.0); }")
+    shader.write_text(
+        "void mainImage(out vec4 c, in vec2 f){ c = vec4(iTime, float(iFrame), iTimeDelta, 1.0); }"
+    )
     r = raymarch("render", shader, "-o", tmp_path / "f-%04d.exr", "--size", 2, 2, "--frames", 3, "--fps", 4,
                  "--time", 1, "--frame", 5)  # fmt: skip
     assert r.returncode == 0, r.stderr
@@ -77,7 +81,7 @@ def test_exit_codes_and_messages(tmp_path):
 
 def test_timeout_exits_1_and_writes_nothing(tmp_path):
     shader = tmp_path / "slow.glsl"
-    shader.write_text((Path(__file__).parent / "test_render.py").read_text().split('ENDLESS = """')[1].split('"""')[0])
+    shader.write_text(ENDLESS)
     r = raymarch("render", shader, "-o", tmp_path / "s.png", "--size", 1024, 1024, "--timeout", 2)
     assert r.returncode == 1 and "no result after 2 s" in r.stderr
     assert not (tmp_path / "s.png").exists()
@@ -85,11 +89,12 @@ def test_timeout_exits_1_and_writes_nothing(tmp_path):
 
 def test_ctrl_c_stops_cleanly(tmp_path):
     shader = tmp_path / "slow.glsl"
-    shader.write_text((Path(__file__).parent / "test_render.py").read_text().split('ENDLESS = """')[1].split('"""')[0])
+    shader.write_text(ENDLESS)
     good = tmp_path / "s.png"
     good.write_bytes(b"previous good file")
+    cmd = ["render", str(shader), "-o", str(good), "--size", "1024", "1024"]
     proc = subprocess.Popen(
-        [sys.executable, "-m", "harness.cli", "render", str(shader), "-o", str(good), "--size", "1024", "1024"],
+        [sys.executable, "-m", "harness.cli", *cmd],
         cwd=REPO_ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     time.sleep(2.0)
@@ -99,13 +104,17 @@ def test_ctrl_c_stops_cleanly(tmp_path):
     assert "interrupted" in err
     assert good.read_bytes() == b"previous good file"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.png", "slow.glsl"]
-    leftover = subprocess.run(["pgrep", "-f", f"harness.worker [0-9]+ [0-9]+ {proc.pid}$"], capture_output=True)
+    leftover = subprocess.run(
+        ["pgrep", "-f", f"harness.worker [0-9]+ [0-9]+ {proc.pid}$"], capture_output=True
+    )
     assert leftover.returncode != 0
 
 
 def test_info_prints_the_renderer():
     r = raymarch("info")
     assert r.returncode == 0
-    assert "renderer" in r.stdout and "max_framebuffer" in r.stdout and np.char.isnumeric(
-        r.stdout.split("max_framebuffer")[1].split()[0]
+    assert (
+        "renderer" in r.stdout
+        and "max_framebuffer" in r.stdout
+        and np.char.isnumeric(r.stdout.split("max_framebuffer")[1].split()[0])
     )

@@ -23,7 +23,9 @@ def test_golden(fig, session, update_goldens):
         write_image(fig.golden_path, image)
         return
     if not fig.golden_path.is_file():
-        pytest.fail(f"no golden for {fig.name}: create it with `make goldens` (then look at {fig.golden_path})")
+        pytest.fail(
+            f"no golden for {fig.name}: create it with `make goldens` (then look at {fig.golden_path})"
+        )
     golden = read_image(fig.golden_path)
     result = compare_images(image, golden)
     if not result.ok:

@@ -50,7 +50,9 @@ def test_cycle_names_the_chain():
 
 
 def test_missing_include_names_file_and_line():
-    with pytest.raises(ShaderError, match=r'tests/data/inc/missing.glsl:2: #include "nowhere.glsl": file not found'):
+    with pytest.raises(
+        ShaderError, match=r'tests/data/inc/missing.glsl:2: #include "nowhere.glsl": file not found'
+    ):
         preprocess_file(INC / "missing.glsl")
 
 
