@@ -1,0 +1,74 @@
+// common/camera.glsl: primary rays. The thesis's fixed pinhole camera and a look-at camera.
+//
+// Provides
+//   vec2 canvasUV(vec2 fragCoord, vec2 resolution)      Algorithm 1, line 4: the canvas centred on
+//                                                       (0,0) and divided by its height, so uv.y
+//                                                       spans [-0.5, 0.5] and pixels stay square.
+//   vec3 thesisRayOrigin()                              Code 1: the camera at (0, 0, 1).
+//   vec3 thesisRayDirection(fragCoord, resolution)      Code 1: normalize(vec3(uv, 0) - origin), the
+//                                                       canvas at z = 0, one unit in front of the
+//                                                       camera (vertical field of view
+//                                                       2 atan(0.5) = 53.13 degrees).
+//   mat3 lookAtMatrix(eye, target, roll)                camera-to-world rotation: columns right, up,
+//                                                       forward (forward = towards target); roll in
+//                                                       radians about the forward axis. As in Inigo
+//                                                       Quilez's Shadertoy `setCamera`.
+//   vec3 lookAtRayDirection(fragCoord, resolution, eye, target, fovYDegrees)
+//                                                       the ray through the pixel for a camera at eye
+//                                                       looking at target with that vertical field of
+//                                                       view, no roll.
+//   float pixelFootprint(resolution, fovYDegrees)       the radius of a pixel's cone per unit distance
+//   float thesisPixelFootprint(resolution)              (half a pixel's angular width at the image
+//                                                       centre, in radians for small angles): the
+//                                                       "pixel radius" that Keinert et al. 2014
+//                                                       ("Enhanced sphere tracing", section 3.3)
+//                                                       compare d / t with. Set
+//                                                       MarchSettings.pixelFootprint to it to end a
+//                                                       march when the surface is within the pixel.
+
+#ifndef COMMON_CAMERA_GLSL
+#define COMMON_CAMERA_GLSL
+
+vec2 canvasUV(vec2 fragCoord, vec2 resolution) {
+    return (fragCoord - 0.5 * resolution) / resolution.y;
+}
+
+vec3 thesisRayOrigin() {
+    return vec3(0.0, 0.0, 1.0);
+}
+
+vec3 thesisRayDirection(vec2 fragCoord, vec2 resolution) {
+    vec2 uv = canvasUV(fragCoord, resolution);
+    return normalize(vec3(uv, 0.0) - thesisRayOrigin());
+}
+
+// World up is +y, rolled by `roll` about the view axis. Looking straight up or down makes
+// forward parallel to up: then the up hint switches to +z so the basis stays finite.
+mat3 lookAtMatrix(vec3 eye, vec3 target, float roll) {
+    vec3 forward = normalize(target - eye);
+    vec3 upHint = vec3(sin(roll), cos(roll), 0.0);
+    if (abs(dot(forward, upHint)) > 0.9999) upHint = vec3(0.0, 0.0, 1.0);
+    vec3 right = normalize(cross(forward, upHint));
+    vec3 up = cross(right, forward);
+    return mat3(right, up, forward);
+}
+
+// The canvas spans uv.y in [-0.5, 0.5]; it sits at focal distance f = 0.5 / tan(fovY / 2).
+vec3 lookAtRayDirection(vec2 fragCoord, vec2 resolution, vec3 eye, vec3 target, float fovYDegrees) {
+    vec2 uv = canvasUV(fragCoord, resolution);
+    float focal = 0.5 / tan(0.5 * radians(fovYDegrees));
+    return normalize(lookAtMatrix(eye, target, 0.0) * vec3(uv, focal));
+}
+
+// A pixel is 1 / resolution.y of the canvas height, and the canvas height is 2 tan(fovY / 2)
+// per unit distance; the cone's radius is half of that.
+float pixelFootprint(vec2 resolution, float fovYDegrees) {
+    return tan(0.5 * radians(fovYDegrees)) / resolution.y;
+}
+
+// The thesis camera: canvas height 1 at distance 1.
+float thesisPixelFootprint(vec2 resolution) {
+    return 0.5 / resolution.y;
+}
+
+#endif // COMMON_CAMERA_GLSL

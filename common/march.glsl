@@ -1,0 +1,212 @@
+// common/march.glsl: a family of ray marchers over the scene's `float map(vec3 p)`.
+//
+// The scene defines `float map(vec3 p)` (its signed distance, or a bound of it) BEFORE including
+// this file. Every marcher takes the ray (origin ro, unit direction rd) and one MarchSettings,
+// and returns one MarchResult, so a chapter can swap marchers with one define:
+//
+//   MARCHER_FIXED         marchFixedStep: constant steps of s.stepSize (thesis 2.3; GPU Gems 2,
+//                         Pharr and Fernando 2005, section 8.3). Can step over thin objects
+//                         (thesis Figure 3), and its hit lies up to one step past the surface.
+//   MARCHER_FIXED_BISECT  marchFixedStepBisect: the same, then s.refineSteps bisections of the
+//                         last step to find the crossing (thesis Figure 2, top).
+//   MARCHER_SPHERE        sphereTrace: step by the distance itself (Hart 1996, "Sphere tracing";
+//                         thesis Algorithm 3, corrected). The default.
+//   MARCHER_OVERRELAXED   sphereTraceOverRelaxed: steps of omega * d, 1 <= omega < 2, falling
+//                         back to plain sphere tracing when a step was unsafe (Keinert et al.
+//                         2014, "Enhanced sphere tracing", section 3.1).
+//
+//   MarchResult march(ro, rd, s) dispatches on MARCHER (e.g. `-D MARCHER=MARCHER_FIXED`).
+//
+// Termination. A sample at distance t along the ray is a hit when
+//     map(p) < s.epsilon + s.pixelFootprint * t
+// i.e. a fixed epsilon (the thesis's SURFACE_DISTANCE, pixelFootprint = 0) or the pixel's cone
+// (Keinert et al. 2014, section 3.3: epsilon = 0, pixelFootprint = pixelFootprint() from
+// common/camera.glsl), or both. Negative distances (inside) are hits too, as in thesis 2.3.
+// A march that is not a hit ends on the distance cap (t > s.maxDistance) or on the step cap
+// (s.maxSteps samples taken); exactly one of hit, distanceCap and stepCap is true.
+//
+// Counters (exact; a later issue reads them under MARCH_STATS): `steps` is the number of march
+// samples (loop iterations that evaluated map), `evaluations` every call of map, including the
+// bisection of marchFixedStepBisect. For the other marchers evaluations == steps.
+//
+// Step scale. Sphere tracing is safe when map is 1-Lipschitz. A field with Lipschitz bound L > 1
+// (displacement, thesis 3.3.4) is marched safely with s.stepScale = 1 / L: each step is
+// stepScale * d (Hart 1996, section 2.2). The hit test still compares map's own value.
+
+#ifndef COMMON_MARCH_GLSL
+#define COMMON_MARCH_GLSL
+
+#define MARCHER_FIXED 0
+#define MARCHER_FIXED_BISECT 1
+#define MARCHER_SPHERE 2
+#define MARCHER_OVERRELAXED 3
+
+#ifndef MARCHER
+#define MARCHER MARCHER_SPHERE
+#endif
+
+struct MarchSettings {
+    int maxSteps;          // step cap: most samples per ray (the thesis's MAX_MARCH_STEPS)
+    float maxDistance;     // distance cap: give up once t exceeds it (MAX_MARCH_DISTANCE)
+    float epsilon;         // fixed part of the hit threshold (SURFACE_DISTANCE)
+    float pixelFootprint;  // threshold growth per unit t: the pixel cone's radius per unit distance
+    float omega;           // over-relaxation factor for sphereTraceOverRelaxed, in [1, 2)
+    float stepSize;        // step length of the fixed-step marchers
+    float stepScale;       // sphere tracers step stepScale * d; 1 / L for an L-Lipschitz map
+    float tMin;            // where the march starts along the ray
+    int refineSteps;       // bisection iterations of marchFixedStepBisect
+};
+
+struct MarchResult {
+    bool hit;          // a sample came within the threshold
+    float t;           // distance along the ray of the hit (or where the march stopped)
+    int steps;         // march samples taken
+    int evaluations;   // calls of map, refinement included
+    bool stepCap;      // ended because maxSteps samples were taken
+    bool distanceCap;  // ended because t passed maxDistance
+};
+
+// Defaults for a scene of unit-sized objects a few units away: 256 steps, 100 units, epsilon
+// 1e-3, no footprint, omega 1.2 (a value Keinert et al. 2014 use), fixed steps of 0.05, no step
+// scaling, 8 bisections (an interval 256 times shorter than one step).
+MarchSettings defaultMarchSettings() {
+    return MarchSettings(256, 100.0, 1e-3, 0.0, 1.2, 0.05, 1.0, 0.0, 8);
+}
+
+float marchThreshold(MarchSettings s, float t) {
+    return s.epsilon + s.pixelFootprint * t;
+}
+
+MarchResult marchFixedStep(vec3 ro, vec3 rd, MarchSettings s) {
+    MarchResult r = MarchResult(false, s.tMin, 0, 0, false, false);
+    float t = s.tMin;
+    for (int i = 0; i < s.maxSteps; i++) {
+        float d = map(ro + rd * t);
+        r.steps++;
+        r.evaluations++;
+        if (d < marchThreshold(s, t)) {
+            r.hit = true;
+            r.t = t;
+            return r;
+        }
+        t += s.stepSize;
+        if (t > s.maxDistance) {
+            r.distanceCap = true;
+            r.t = t;
+            return r;
+        }
+    }
+    r.stepCap = true;
+    r.t = t;
+    return r;
+}
+
+// Thesis Figure 2 (top): when a fixed step lands on or in the surface, the crossing lies in the
+// last step [t - stepSize, t]; halve that interval refineSteps times, keeping the half whose far
+// end passes the hit test. The error shrinks from stepSize to stepSize / 2^refineSteps.
+MarchResult marchFixedStepBisect(vec3 ro, vec3 rd, MarchSettings s) {
+    MarchResult r = marchFixedStep(ro, rd, s);
+    if (!r.hit || r.steps < 2) return r;   // no step taken yet: nothing to refine
+    float lo = r.t - s.stepSize;           // passed the test: d >= threshold there
+    float hi = r.t;                        // failed it
+    for (int i = 0; i < s.refineSteps; i++) {
+        float mid = 0.5 * (lo + hi);
+        float d = map(ro + rd * mid);
+        r.evaluations++;
+        if (d < marchThreshold(s, mid)) hi = mid;
+        else lo = mid;
+    }
+    r.t = hi;
+    return r;
+}
+
+// Hart 1996; the thesis's Algorithm 3 with its bug fixed: Algorithm 3 never advances
+// MarchDistance, so every sample is taken at the ray origin and a ray either hits at once or
+// runs to the step cap. Here t grows by the distance (times stepScale) after every sample.
+MarchResult sphereTrace(vec3 ro, vec3 rd, MarchSettings s) {
+    MarchResult r = MarchResult(false, s.tMin, 0, 0, false, false);
+    float t = s.tMin;
+    for (int i = 0; i < s.maxSteps; i++) {
+        float d = map(ro + rd * t);
+        r.steps++;
+        r.evaluations++;
+        if (d < marchThreshold(s, t)) {
+            r.hit = true;
+            r.t = t;
+            return r;
+        }
+        t += s.stepScale * d;   // the fix: MarchDistance += distance
+        if (t > s.maxDistance) {
+            r.distanceCap = true;
+            r.t = t;
+            return r;
+        }
+    }
+    r.stepCap = true;
+    r.t = t;
+    return r;
+}
+
+// Over-relaxed sphere tracing (Keinert et al. 2014, section 3.1): step omega * radius instead of
+// radius. The step from the previous point p0 (radius r0) to p1 (radius r1) is safe when the two
+// unbounding spheres overlap, r0 + r1 >= |p1 - p0|. When they do not (or p1 is inside, d < 0),
+// the step may have jumped over a surface: this marcher then goes back to t0 + r0, the point plain
+// sphere tracing would have sampled, and marches on with omega = 1. (The paper's listing steps
+// back by omega * step, landing short of t0 + r0; going to t0 + r0 itself is safe too and loses
+// less.) A sample that failed the check is never a hit. A step that would cross maxDistance is
+// taken plain, so the cap is never reached by an unchecked jump.
+MarchResult sphereTraceOverRelaxed(vec3 ro, vec3 rd, MarchSettings s) {
+    MarchResult r = MarchResult(false, s.tMin, 0, 0, false, false);
+    float omega = max(s.omega, 1.0);
+    float t = s.tMin;
+    float tPrev = s.tMin;    // the last sample that passed the check
+    float rPrev = 0.0;       // its unbounding radius, stepScale * d
+    float stepLength = 0.0;  // the step from tPrev to t
+    for (int i = 0; i < s.maxSteps; i++) {
+        float d = map(ro + rd * t);
+        r.steps++;
+        r.evaluations++;
+        float radius = s.stepScale * d;
+        bool unsafe = omega > 1.0 && stepLength > 0.0 && (d < 0.0 || rPrev + radius < stepLength);
+        if (unsafe) {
+            omega = 1.0;
+            t = tPrev + rPrev;
+            stepLength = rPrev;
+            continue;
+        }
+        if (d < marchThreshold(s, t)) {
+            r.hit = true;
+            r.t = t;
+            return r;
+        }
+        stepLength = omega * radius;
+        if (t + stepLength > s.maxDistance) stepLength = radius;
+        tPrev = t;
+        rPrev = radius;
+        t += stepLength;
+        if (t > s.maxDistance) {
+            r.distanceCap = true;
+            r.t = t;
+            return r;
+        }
+    }
+    r.stepCap = true;
+    r.t = t;
+    return r;
+}
+
+MarchResult march(vec3 ro, vec3 rd, MarchSettings s) {
+#if MARCHER == MARCHER_FIXED
+    return marchFixedStep(ro, rd, s);
+#elif MARCHER == MARCHER_FIXED_BISECT
+    return marchFixedStepBisect(ro, rd, s);
+#elif MARCHER == MARCHER_SPHERE
+    return sphereTrace(ro, rd, s);
+#elif MARCHER == MARCHER_OVERRELAXED
+    return sphereTraceOverRelaxed(ro, rd, s);
+#else
+#error "MARCHER must be MARCHER_FIXED, MARCHER_FIXED_BISECT, MARCHER_SPHERE or MARCHER_OVERRELAXED (0-3)"
+#endif
+}
+
+#endif // COMMON_MARCH_GLSL
