@@ -104,6 +104,15 @@ def build_parser() -> argparse.ArgumentParser:
         help="render only figures whose name contains NAME (repeatable)",
     )
 
+    c = sub.add_parser("check", help="count NaN/Inf and step-cap rays at awkward sizes and times")
+    c.add_argument("shaders", nargs="+", type=Path, metavar="SHADER")
+    c.add_argument(
+        "--sizes", default=None, metavar="WxH,...", help="default 1x1,7x3,33x17,640x4,4x480,320x180"
+    )
+    c.add_argument("--times", default=None, metavar="T,...", help="iTime values, default 0,1e3,1e5")
+    c.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write the rows as JSON")
+    _add_shader_options(c)
+
     b = sub.add_parser("bench-harness", help="time the harness itself against the draw (and wgpu-shadertoy)")
     b.add_argument("--repeats", type=int, default=7)
     b.add_argument("--size", nargs=2, type=int, default=[640, 360], metavar=("W", "H"))
@@ -133,6 +142,38 @@ def _cmd_figures(args) -> int:
     return 0
 
 
+def _cmd_check(args) -> int:
+    import json
+
+    from .check import (
+        DEFAULT_SIZES,
+        DEFAULT_TIMES,
+        check_shader,
+        format_rows,
+        parse_sizes,
+        parse_times,
+        rows_as_dicts,
+    )
+    from .session import Session
+
+    sizes = parse_sizes(args.sizes) if args.sizes else DEFAULT_SIZES
+    times = parse_times(args.times) if args.times else DEFAULT_TIMES
+    rows = []
+    with Session(timeout=args.timeout) as session:
+        for shader in args.shaders:
+            rows += check_shader(session, shader, sizes, times, args.defines)
+    print(format_rows(rows))
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(rows_as_dicts(rows), indent=2))
+    bad = [r for r in rows if not r.ok]
+    if bad:
+        print(f"raymarch check: {len(bad)} of {len(rows)} renders have NaN or Inf pixels", file=sys.stderr)
+        return 1
+    print(f"{len(rows)} renders, no NaN or Inf")
+    return 0
+
+
 def _cmd_bench_harness(args) -> int:
     from .bench_harness import run_bench_harness
 
@@ -144,6 +185,7 @@ COMMANDS = {
     "render": _cmd_render,
     "info": _cmd_info,
     "figures": _cmd_figures,
+    "check": _cmd_check,
     "bench-harness": _cmd_bench_harness,
 }
 

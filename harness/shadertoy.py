@@ -49,6 +49,22 @@ void main( void )
 }
 """
 
+# Harness-only instrumentation, never exported: with `-D MARCH_STATS`, common/march.glsl keeps
+# per-pixel counters in globals (steps and step-cap flag of the pixel's first march, i.e. its
+# primary ray; distance evaluations of all its marches; whether the primary ray hit), and this
+# footer writes them instead of the colour: r = steps, g = evaluations, b = step cap (0/1),
+# a = hit (0/1). The shader itself is not edited.
+STATS_FOOTER = """
+void main( void )
+{
+    vec4 color = vec4(0.0,0.0,0.0,1.0);
+    mainImage( color, gl_FragCoord.xy );
+    shadertoy_out_color = vec4(float(marchStatsSteps), float(marchStatsEvaluations),
+                               marchStatsStepCap ? 1.0 : 0.0, marchStatsHit ? 1.0 : 0.0);
+}
+"""
+STATS_DEFINE = "MARCH_STATS"
+
 VERTEX_SHADER = """#version 300 es
 in vec2 in_pos;
 void main() { gl_Position = vec4(in_pos, 0.0, 1.0); }
@@ -105,8 +121,28 @@ def check_main_image(source: Source) -> None:
         )
 
 
+def stats_available(source: Source) -> bool:
+    """Whether the shader marches with a library that keeps MARCH_STATS counters."""
+    return "marchStatsSteps" in source.text
+
+
+def stats_requested(source: Source) -> bool:
+    return any(
+        org.path == "<-D>" and line.split()[:2] == ["#define", STATS_DEFINE]
+        for line, org in zip(source.text.split("\n"), source.line_map, strict=False)
+    )
+
+
 def build_program(source: Source) -> Program:
-    """Wrap preprocessed user text in the site's prologue and footer."""
+    """Wrap preprocessed user text in the site's prologue and footer (the stats footer under
+    `-D MARCH_STATS`)."""
     check_main_image(source)
     first = PROLOGUE.count("\n") + 1
-    return Program(PROLOGUE + source.text + "\n" + FOOTER, source, first)
+    footer = FOOTER
+    if stats_requested(source):
+        if not stats_available(source):
+            raise ShaderError(
+                f"{source.main_path}: -D {STATS_DEFINE} needs a shader that marches with common/march.glsl"
+            )
+        footer = STATS_FOOTER
+    return Program(PROLOGUE + source.text + "\n" + footer, source, first)
