@@ -1,0 +1,74 @@
+"""Hard cases stay numerically stable: far fields, epsilons below the float spacing, grazing rays.
+
+Every number is compared with a float64 analytic reference of the same rays (tests/hard_reference.py).
+Depth errors are in pixel footprints: the pixel cone's radius at the hit, 0.5 / height * t for the
+thesis camera.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from harness.preprocess import REPO_ROOT
+from harness.render import FrameSettings
+
+from .hard_reference import plane_hits, sphere_hits
+
+HARD = REPO_ROOT / "tests" / "data" / "hard"
+W, H = 160, 90
+FOOTPRINT = 0.5 / H
+
+
+def march_sphere(session, scale: float, **defines) -> dict[str, np.ndarray]:
+    img = session.render_file(
+        HARD / "far_sphere.glsl", FrameSettings(W, H), {"SCALE": f"{scale:.1f}", **defines}
+    ).image
+    ref, t_ref = sphere_hits(W, H, (0.0, 0.0, -4.0 * scale), scale)
+    hit = img[..., 0] > 0.5
+    both = hit & ref
+    depth = np.abs(img[..., 1][both] - t_ref[both]) / (FOOTPRINT * t_ref[both])
+    return {
+        "mismatch": float((hit != ref).mean()),
+        "step_cap_of_hits": float(img[..., 2][ref].mean()),
+        "depth_p95": float(np.percentile(depth, 95)),
+        "depth_max": float(depth.max()),
+    }
+
+
+# t of the hit is about 3 * scale + 1: 1e3, 1e4, 1e5, 1e6.
+FAR_SCALES = [333.0, 3333.0, 33333.0, 333333.0]
+
+
+@pytest.mark.parametrize("scale", FAR_SCALES)
+def test_far_field_with_footprint_epsilon_matches_the_analytic_render(session, scale):
+    m = march_sphere(session, scale, FOOTPRINT="1")
+    # Footprint termination stops within half a pixel of the surface, which widens the sphere by
+    # at most a pixel at its silhouette: measured 0.58-0.64% of pixels at every scale.
+    assert m["mismatch"] <= 0.01, m
+    assert m["step_cap_of_hits"] == 0.0, m
+    # Measured p95 3.3-3.5 and max 6.0-6.2 footprints (grazing hits near the silhouette stop
+    # early along the ray by threshold / cos(angle)); the bound is the same at t = 1e3 and 1e6.
+    assert m["depth_p95"] <= 4.0 and m["depth_max"] <= 7.0, m
+
+
+def test_grazing_plane_at_the_default_step_cap(session):
+    ref, _ = plane_hits(W, H, -1.0, 100.0)
+
+    def lost_and_extra(**defines) -> tuple[float, int]:
+        img = session.render_file(HARD / "grazing_plane.glsl", FrameSettings(W, H), defines).image
+        hit = img[..., 0] > 0.5
+        return float((ref & ~hit).sum() / ref.sum()), int((hit & ~ref).sum())
+
+    lost, extra = lost_and_extra()
+    # The thesis's Figure 4 failure: near the horizon steps shrink geometrically and the 256-step
+    # cap ends rays that the analytic render sees hit the ground. Measured: 3.8% of the ground
+    # pixels at 160x90 (7.9% at a 150-step cap, 0 at 1024).
+    assert 0.0 < lost <= 0.05 and extra == 0
+    lost, _ = lost_and_extra(MAX_STEPS="1024")
+    assert lost == 0.0
+    # A pixel-footprint epsilon ends grazing rays once the plane is inside the pixel's cone: no
+    # ground lost even at 150 steps, at the price of at most one row of pixels just above the
+    # horizon counted as ground (measured 134 pixels of a 160-pixel row).
+    lost, extra = lost_and_extra(FOOTPRINT="1", MAX_STEPS="150")
+    assert lost == 0.0 and 0 < extra <= W
