@@ -24,6 +24,7 @@ goldens: $(STAMP)
 	$(PY) -m pytest -q tests/test_golden.py --update-goldens
 
 bench-harness: $(STAMP)
+	$(PY) -m pip install -q -e '.[peer]'
 	.venv/bin/raymarch bench-harness
 
 $(SYSDEPS): scripts/install-system-deps.sh
@@ -33,7 +34,7 @@ $(SYSDEPS): scripts/install-system-deps.sh
 $(STAMP): pyproject.toml $(SYSDEPS)
 	test -x $(PY) || python3 -m venv .venv
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test]'
+	$(PY) -m pip install -q -e '.[test,browser]'
 	touch $@
 
 clean:
