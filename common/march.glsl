@@ -66,6 +66,32 @@ struct MarchResult {
     bool distanceCap;  // ended because t passed maxDistance
 };
 
+// Harness instrumentation (`-D MARCH_STATS`, never in exported shaders): per-pixel counters that
+// the harness's stats footer writes instead of the colour. marchStatsSteps, marchStatsStepCap and
+// marchStatsHit describe the pixel's first march (its primary ray); marchStatsEvaluations counts
+// every call of map made by the library in this pixel: all marches, and (common/shade.glsl) the
+// normals, soft shadows and ambient occlusion.
+#ifdef MARCH_STATS
+int marchStatsSteps = 0;
+int marchStatsEvaluations = 0;
+bool marchStatsStepCap = false;
+bool marchStatsHit = false;
+int marchStatsMarches = 0;
+#endif
+
+MarchResult marchStatsRecord(MarchResult r) {
+#ifdef MARCH_STATS
+    if (marchStatsMarches == 0) {
+        marchStatsSteps = r.steps;
+        marchStatsStepCap = r.stepCap;
+        marchStatsHit = r.hit;
+    }
+    marchStatsMarches++;
+    marchStatsEvaluations += r.evaluations;
+#endif
+    return r;
+}
+
 // Defaults for a scene of unit-sized objects a few units away: 256 steps, 100 units, epsilon
 // 1e-3, no footprint, omega 1.2 (a value Keinert et al. 2014 use), fixed steps of 0.05, no step
 // scaling, 8 bisections (an interval 256 times shorter than one step).
@@ -77,7 +103,7 @@ float marchThreshold(MarchSettings s, float t) {
     return s.epsilon + s.pixelFootprint * t;
 }
 
-MarchResult marchFixedStep(vec3 ro, vec3 rd, MarchSettings s) {
+MarchResult marchFixedStepImpl(vec3 ro, vec3 rd, MarchSettings s) {
     MarchResult r = MarchResult(false, s.tMin, 0, 0, false, false);
     float t = s.tMin;
     for (int i = 0; i < s.maxSteps; i++) {
@@ -104,8 +130,8 @@ MarchResult marchFixedStep(vec3 ro, vec3 rd, MarchSettings s) {
 // Thesis Figure 2 (top): when a fixed step lands on or in the surface, the crossing lies in the
 // last step [t - stepSize, t]; halve that interval refineSteps times, keeping the half whose far
 // end passes the hit test. The error shrinks from stepSize to stepSize / 2^refineSteps.
-MarchResult marchFixedStepBisect(vec3 ro, vec3 rd, MarchSettings s) {
-    MarchResult r = marchFixedStep(ro, rd, s);
+MarchResult marchFixedStepBisectImpl(vec3 ro, vec3 rd, MarchSettings s) {
+    MarchResult r = marchFixedStepImpl(ro, rd, s);
     if (!r.hit || r.steps < 2) return r;   // no step taken yet: nothing to refine
     float lo = r.t - s.stepSize;           // passed the test: d >= threshold there
     float hi = r.t;                        // failed it
@@ -123,7 +149,7 @@ MarchResult marchFixedStepBisect(vec3 ro, vec3 rd, MarchSettings s) {
 // Hart 1996; the thesis's Algorithm 3 with its bug fixed: Algorithm 3 never advances
 // MarchDistance, so every sample is taken at the ray origin and a ray either hits at once or
 // runs to the step cap. Here t grows by the distance (times stepScale) after every sample.
-MarchResult sphereTrace(vec3 ro, vec3 rd, MarchSettings s) {
+MarchResult sphereTraceImpl(vec3 ro, vec3 rd, MarchSettings s) {
     MarchResult r = MarchResult(false, s.tMin, 0, 0, false, false);
     float t = s.tMin;
     for (int i = 0; i < s.maxSteps; i++) {
@@ -155,7 +181,7 @@ MarchResult sphereTrace(vec3 ro, vec3 rd, MarchSettings s) {
 // back by omega * step, landing short of t0 + r0; going to t0 + r0 itself is safe too and loses
 // less.) A sample that failed the check is never a hit. A step that would cross maxDistance is
 // taken plain, so the cap is never reached by an unchecked jump.
-MarchResult sphereTraceOverRelaxed(vec3 ro, vec3 rd, MarchSettings s) {
+MarchResult sphereTraceOverRelaxedImpl(vec3 ro, vec3 rd, MarchSettings s) {
     MarchResult r = MarchResult(false, s.tMin, 0, 0, false, false);
     float omega = max(s.omega, 1.0);
     float t = s.tMin;
@@ -193,6 +219,23 @@ MarchResult sphereTraceOverRelaxed(vec3 ro, vec3 rd, MarchSettings s) {
     r.stepCap = true;
     r.t = t;
     return r;
+}
+
+// The public marchers: the implementations above, counted under MARCH_STATS.
+MarchResult marchFixedStep(vec3 ro, vec3 rd, MarchSettings s) {
+    return marchStatsRecord(marchFixedStepImpl(ro, rd, s));
+}
+
+MarchResult marchFixedStepBisect(vec3 ro, vec3 rd, MarchSettings s) {
+    return marchStatsRecord(marchFixedStepBisectImpl(ro, rd, s));
+}
+
+MarchResult sphereTrace(vec3 ro, vec3 rd, MarchSettings s) {
+    return marchStatsRecord(sphereTraceImpl(ro, rd, s));
+}
+
+MarchResult sphereTraceOverRelaxed(vec3 ro, vec3 rd, MarchSettings s) {
+    return marchStatsRecord(sphereTraceOverRelaxedImpl(ro, rd, s));
 }
 
 MarchResult march(vec3 ro, vec3 rd, MarchSettings s) {

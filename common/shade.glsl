@@ -34,6 +34,13 @@
 #define NORMAL_EPSILON 1e-3
 #endif
 
+// Under MARCH_STATS (see common/march.glsl) every map call here is counted too.
+#if defined(MARCH_STATS) && defined(COMMON_MARCH_GLSL)
+#define SHADE_COUNT_EVALUATIONS(n) marchStatsEvaluations += (n)
+#else
+#define SHADE_COUNT_EVALUATIONS(n)
+#endif
+
 const vec3 NORMAL_FALLBACK = vec3(0.0, 1.0, 0.0);
 const float NORMAL_MIN_GRADIENT = 1e-3;
 
@@ -45,6 +52,7 @@ vec3 calcNormal(vec3 p, float eps) {
            + k.yyx * map(p + eps * k.yyx)
            + k.yxy * map(p + eps * k.yxy)
            + k.xxx * map(p + eps * k.xxx);
+    SHADE_COUNT_EVALUATIONS(4);
     float len = length(g);
     if (!(len > 4.0 * eps * NORMAL_MIN_GRADIENT)) return NORMAL_FALLBACK;   // also catches NaN
     return g / len;
@@ -60,6 +68,7 @@ vec3 calcNormalCentral(vec3 p, float eps) {
     vec3 g = vec3(map(p + e.xyy) - map(p - e.xyy),
                   map(p + e.yxy) - map(p - e.yxy),
                   map(p + e.yyx) - map(p - e.yyx));
+    SHADE_COUNT_EVALUATIONS(6);
     float len = length(g);
     if (!(len > 2.0 * eps * NORMAL_MIN_GRADIENT)) return NORMAL_FALLBACK;
     return g / len;
@@ -102,6 +111,7 @@ float softShadow(vec3 ro, vec3 rd, float tmin, float tmax, float k) {
     float t = tmin;
     for (int i = 0; i < SHADOW_MAX_STEPS; i++) {
         float h = map(ro + rd * t);
+        SHADE_COUNT_EVALUATIONS(1);
         if (h < 1e-4) return 0.0;
         float y = h * h / (2.0 * ph);
         float d = sqrt(max(h * h - y * y, 0.0));
@@ -129,6 +139,7 @@ float ambientOcclusion(vec3 p, vec3 n) {
     for (int i = 0; i < 5; i++) {
         float h = 0.01 + 0.12 * float(i) / 4.0;
         float d = map(p + h * n);
+        SHADE_COUNT_EVALUATIONS(1);
         occ += (h - d) * weight;
         weight *= 0.95;
     }

@@ -17,6 +17,10 @@
 #ifndef VIEW
 #define VIEW 0
 #endif
+// OUTPUT_DEPTH 1 (tests/test_marching.py): raw floats r = t of the hit (0 on a miss), g = 1 hit / 0 miss.
+#ifndef OUTPUT_DEPTH
+#define OUTPUT_DEPTH 0
+#endif
 
 struct Ray { vec3 origin; vec3 direction; };
 struct Sphere { vec3 center; float radius; vec3 albedo; };
@@ -78,6 +82,10 @@ void mainImage(out vec4 fragColor, in vec2 fragCoord)
     vec3 rayDirection = normalize(vec3(uv, 0.0) - rayOrigin);
     Hit hit = traceRay(Ray(rayOrigin, rayDirection));
 
+#if OUTPUT_DEPTH
+    fragColor = vec4(hit.isHit ? hit.distance : 0.0, hit.isHit ? 1.0 : 0.0, 0.0, 1.0);
+    return;
+#endif
     vec3 color = hit.isHit ? getHitColor(hit) : BACKGROUND_COLOR;
     fragColor = vec4(color, 1.0);
 }

@@ -1,0 +1,161 @@
+// Chapter 3.3.4: displacement (Figure 19, "Distortion on sphere from Code 7").
+//
+// Code 6 displaces a distance field by adding a function to it; Code 7 adds a wave in the
+// sphere's spherical angles, 0.1 sin(64 polar) cos(64 azimuth), to a sphere of radius 2 at
+// (0, 2, -5). Code 7 as printed returns an undefined `minDist` and reads an undefined `point`;
+// here it returns the displaced distance and uses p (distortedSphere below).
+//
+// The sum is not a distance (thesis 3.3.4): its gradient is longer than 1, up to L, and a march
+// that steps by its value overshoots, through the bumps at grazing angles (holes at the
+// silhouette, VIEW 1) and into them (wrong depths). Hart 1996 ("Sphere tracing", section 2.2):
+// a field with Lipschitz bound L, divided by L, never overestimates the distance, so stepping by
+// f / L is safe. For Code 7's wave no single L is practical: its gradient is
+// a f sqrt(cos^2(f th) cos^2(f ph) / rho^2 + sin^2(f th) sin^2(f ph) / rho_axis^2) (a = 0.1,
+// f = 64, th polar, ph azimuth, rho = |p - c|, rho_axis = distance from the sphere's axis),
+// about 3.2 near the equator and about 200 near the poles, where the bumps pinch into spikes
+// (|sin(f th)| <= f |sin th| keeps it finite). So the step uses the bound over the ball the step
+// can reach: within |f(p)| of p, rho and rho_axis shrink by at most |f(p)|, and
+//   L(p) = 1 + a f sqrt(1 / rho_min^2 + min(1 / rho_axis_min, f / rho_min)^2)
+// bounds |grad f| there; f(p) / L(p) is then a safe step (it stays inside that ball because
+// L >= 1). Outside the shell the displaced surface lies in, the distance to that shell is the
+// better bound (map below). See common/displace.glsl for the displacement helpers.
+//
+// View: 0 = Figure 19 (safe step f / L), 1 = the raw Code 7 field, unscaled steps (holes at the
+// silhouette, and rays that stop inside the bumps: wrong depths, jagged shading), 2 = view 0
+// with only STEP_CAP_DEMO_STEPS steps, the rays that ended on the step cap in red (the safe step
+// costs steps at grazing angles), 3 = the raw field with a constant step scale 0.3, 1 / L for the
+// equator's L = sqrt(1 + 3.2^2): still holes near the poles, 4 = steps per ray of view 0
+// (viridis, steps / 100).
+// OUTPUT_DEPTH 1 (tests): raw floats r = t, g = 1 hit / 0 distance cap / -1 step cap, b = steps.
+// SAFE_STEP 1/0 overrides the view's choice of field; STEP_SCALE multiplies every step (a
+// reference with STEP_SCALE 0.5 and many steps is how the tests find holes).
+
+#ifndef VIEW
+#define VIEW 0
+#endif
+#ifndef MAX_STEPS
+#define MAX_STEPS 300
+#endif
+#ifndef SURFACE_DISTANCE
+#define SURFACE_DISTANCE 1e-3
+#endif
+#ifndef STEP_SCALE
+#if VIEW == 3
+#define STEP_SCALE 0.3
+#else
+#define STEP_SCALE 1.0
+#endif
+#endif
+#ifndef STEP_CAP_DEMO_STEPS
+#define STEP_CAP_DEMO_STEPS 60
+#endif
+#ifndef DISTORTION_AMPLITUDE
+#define DISTORTION_AMPLITUDE 0.1
+#endif
+#ifndef DISTORTION_FREQUENCY
+#define DISTORTION_FREQUENCY 64.0
+#endif
+#ifndef ROTATION_SPEED
+#define ROTATION_SPEED 0.2
+#endif
+#ifndef OUTPUT_DEPTH
+#define OUTPUT_DEPTH 0
+#endif
+#ifndef SAFE_STEP
+#if VIEW == 1 || VIEW == 3
+#define SAFE_STEP 0
+#else
+#define SAFE_STEP 1
+#endif
+#endif
+
+#include "common/sdf3d.glsl"
+#include "common/displace.glsl"
+#include "common/transform.glsl"
+#include "common/debug.glsl"
+
+const vec3 SPHERE_CENTER = vec3(0.0, 2.0, -5.0);
+const float SPHERE_RADIUS = 2.0;
+const vec3 LIGHT_DIRECTION = vec3(0.57735027, 0.57735027, 0.57735027); // normalize(1,1,1)
+
+// The sphere turns about its axis in Shadertoy; the manifest renders at fixed times.
+vec3 sphereLocal(vec3 p) {
+    return SPHERE_CENTER + opRotate(p - SPHERE_CENTER, rotY(ROTATION_SPEED * iTime));
+}
+
+// Code 7, corrected: the sphere's distance plus the wave on its spherical angles.
+float distortedSphere(vec3 p) {
+    vec3 q = sphereLocal(p);
+    float sphereDist = sdSphere(q - SPHERE_CENTER, SPHERE_RADIUS);
+    float distortion = dispSphericalWave(q, SPHERE_CENTER, DISTORTION_FREQUENCY, 1.0);
+    return opDisplace(sphereDist, distortion * DISTORTION_AMPLITUDE);
+}
+
+// A bound of |grad distortedSphere| over the ball of radius r around p (see the header).
+float distortedSphereLipschitz(vec3 p, float r) {
+    vec3 q = p - SPHERE_CENTER;   // rotation about the axis changes neither rho nor rho_axis
+    float rhoMin = max(length(q) - r, 1e-4);
+    float rhoAxisMin = max(length(q.xz) - r, 1e-6);
+    float af = abs(DISTORTION_AMPLITUDE) * DISTORTION_FREQUENCY;
+    float azimuthal = min(1.0 / rhoAxisMin, DISTORTION_FREQUENCY / rhoMin);
+    return 1.0 + af * sqrt(1.0 / (rhoMin * rhoMin) + azimuthal * azimuthal);
+}
+
+float map(vec3 p) {
+    float f = distortedSphere(p);
+#if SAFE_STEP
+    // Two lower bounds of the distance to the surface, so their maximum is one too: f / L, and
+    // the distance to the sphere of radius r + a that contains the whole displaced surface
+    // (|distortion| <= a). The second takes over away from the shell, where the first is
+    // needlessly small near the axis.
+    float shell = length(p - SPHERE_CENTER) - (SPHERE_RADIUS + abs(DISTORTION_AMPLITUDE));
+    return max(shell, f / distortedSphereLipschitz(p, abs(f)));
+#else
+    return f;
+#endif
+}
+
+#include "common/march.glsl"
+#include "common/shade.glsl"
+#include "common/camera.glsl"
+
+vec3 background(vec3 rd) {
+    return mix(vec3(0.80, 0.84, 0.90), vec3(0.30, 0.42, 0.62), clamp(rd.y * 1.5 + 0.3, 0.0, 1.0));
+}
+
+vec3 shade(vec3 p, vec3 rd) {
+    vec3 n = calcNormal(p, 2e-4);
+    vec3 albedo = vec3(0.92, 0.55, 0.22);
+    float diffuse = lambert(n, LIGHT_DIRECTION);
+    float sky = 0.5 + 0.5 * n.y;
+    vec3 color = albedo * (0.9 * diffuse + 0.25 * sky * vec3(0.7, 0.8, 1.0));
+    color += 0.35 * blinnPhong(n, LIGHT_DIRECTION, -rd, 48.0);
+    return color;
+}
+
+void mainImage(out vec4 fragColor, in vec2 fragCoord)
+{
+    vec3 ro = vec3(0.0, 3.4, 3.5);
+    vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, ro, SPHERE_CENTER, 40.0);
+    MarchSettings s = defaultMarchSettings();
+    s.maxSteps = VIEW == 2 ? STEP_CAP_DEMO_STEPS : MAX_STEPS;
+    s.maxDistance = 20.0;
+    s.epsilon = SURFACE_DISTANCE;
+    s.stepScale = STEP_SCALE;
+    MarchResult r = march(ro, rd, s);
+
+#if OUTPUT_DEPTH
+    fragColor = vec4(r.t, r.hit ? 1.0 : (r.stepCap ? -1.0 : 0.0), float(r.steps), 1.0);
+    return;
+#endif
+
+    vec3 color = r.hit ? shade(ro + rd * r.t, rd) : background(rd);
+#if VIEW == 2
+    if (r.stepCap) color = vec3(1.0, 0.0, 0.0);
+#endif
+    color = pow(color, vec3(0.4545));   // linear to display (gamma 2.2)
+#if VIEW == 4
+    color = r.stepCap ? vec3(1.0, 0.0, 0.0) : heatmap(float(r.steps) / 100.0);
+#endif
+    fragColor = vec4(color, 1.0);
+}
