@@ -136,7 +136,7 @@ vec3 shade(vec3 p, vec3 rd) {
 void mainImage(out vec4 fragColor, in vec2 fragCoord)
 {
     vec3 ro = vec3(0.0, 3.4, 3.5);
-    vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, ro, SPHERE_CENTER, 40.0);
+    vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, ro, SPHERE_CENTER, 32.0);
     MarchSettings s = defaultMarchSettings();
     s.maxSteps = VIEW == 2 ? STEP_CAP_DEMO_STEPS : MAX_STEPS;
     s.maxDistance = 20.0;

@@ -273,9 +273,9 @@ def test_displacement_needs_the_lipschitz_step(session):
         return holes, wrong
 
     assert faults({"SAFE_STEP": "1"}) == (0, 0)
-    holes, wrong = faults({"SAFE_STEP": "0"})  # Code 7's raw field: measured 66 holes, 1852 wrong
+    holes, wrong = faults({"SAFE_STEP": "0"})  # Code 7's raw field: measured 98 holes, 3058 wrong
     assert holes > 0 and wrong > 100
-    holes, wrong = faults({"SAFE_STEP": "0", "STEP_SCALE": "0.3"})  # 1 / L of the equator only
+    holes, wrong = faults({"SAFE_STEP": "0", "STEP_SCALE": "0.3"})  # 1 / L of the equator: 23, 227
     assert holes + wrong > 0, "near the poles the equator's bound is not enough"
 
 

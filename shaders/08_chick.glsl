@@ -1,0 +1,211 @@
+// Chapter 2.4: when to march rather than trace (Figure 5, "Chick").
+//
+// The thesis's argument for ray marching: shapes built from a few primitives that blend into each
+// other, which a triangle mesh would need many polygons for. The chick is spheres, ellipsoids,
+// capsules and cones (common/sdf3d.glsl; Inigo Quilez, "Distance functions") joined with the
+// quadratic smooth union (thesis 3.3.2, common/ops.glsl), sphere-traced (Hart 1996) and lit by a
+// sun, the sky and the ground's bounce, with soft shadows (IQ, "Soft shadows in raymarched SDFs")
+// and ambient occlusion (IQ, "Rendering worlds with two triangles"), both declared effects.
+//
+// View: 0 = Figure 5 (shaded), 1 = the ambient-occlusion term alone, 2 = steps per ray (viridis,
+// steps / 100; red = step cap). Shadows and AO can be switched off with -D EFFECT_SHADOWS=0 and
+// -D EFFECT_AO=0. In Shadertoy the chick bobs and turns its head (iTime).
+
+#ifndef EFFECT_SHADOWS
+#define EFFECT_SHADOWS 1
+#endif
+#ifndef EFFECT_AO
+#define EFFECT_AO 1
+#endif
+#ifndef EFFECT_SPECULAR
+#define EFFECT_SPECULAR 1
+#endif
+
+#ifndef VIEW
+#define VIEW 0
+#endif
+#ifndef MAX_STEPS
+#define MAX_STEPS 160
+#endif
+#ifndef BLEND
+#define BLEND 0.18
+#endif
+
+#include "common/sdf3d.glsl"
+#include "common/ops.glsl"
+#include "common/transform.glsl"
+#include "common/debug.glsl"
+
+const int MAT_GROUND = 0;
+const int MAT_FEATHER = 1;
+const int MAT_BEAK = 2;
+const int MAT_EYE = 3;
+
+const vec3 SUN_DIRECTION = vec3(0.48, 0.75, 0.45);   // normalized below
+const vec3 HEAD_CENTER = vec3(0.0, 1.72, 0.12);
+
+// The animation (in Shadertoy; the manifest renders t = 0): a small hop and a turn of the head.
+float bob() { return 0.04 * abs(sin(2.4 * iTime)); }
+float headTurn() { return 0.35 * sin(0.9 * iTime); }
+
+// The head's frame: head, beak and eyes turn together about the vertical through the neck.
+vec3 headSpace(vec3 p) {
+    vec3 q = p - vec3(0.0, bob(), 0.0) - HEAD_CENTER;
+    return opRotate(q, rotY(headTurn()));
+}
+
+// Everything yellow: body, head, wings, tail and the tuft, smoothly blended.
+float sdFeathers(vec3 p) {
+    vec3 b = p - vec3(0.0, bob(), 0.0);
+    float body = sdEllipsoid(b - vec3(0.0, 0.9, -0.05), vec3(0.78, 0.72, 0.82));
+    vec3 h = headSpace(p);
+    float head = sdSphere(h, 0.46);
+    float d = opSmoothUnion(body, head, BLEND);
+    // Wings: flattened ellipsoids against the sides, tilted down towards the back.
+    vec3 w = vec3(abs(b.x), b.y, b.z) - vec3(0.72, 0.92, -0.12);
+    w = opRotate(w, rotZ(-0.35) * rotX(0.35));
+    d = opSmoothUnion(d, sdEllipsoid(w, vec3(0.14, 0.36, 0.5)), 0.08);
+    // Tail: a short cone pointing up and back.
+    vec3 t = opRotate(b - vec3(0.0, 1.05, -0.75), rotX(-1.0));
+    d = opSmoothUnion(d, sdCone(t, 0.42, 0.22) - 0.04, 0.12);
+    // Tuft: three thin capsules on top of the head.
+    float tuft = sdCapsule(h, vec3(0.0, 0.38, 0.0), vec3(0.03, 0.6, 0.1), 0.035);
+    tuft = min(tuft, sdCapsule(h, vec3(0.0, 0.38, 0.0), vec3(-0.12, 0.55, 0.0), 0.03));
+    tuft = min(tuft, sdCapsule(h, vec3(0.0, 0.38, 0.0), vec3(0.12, 0.54, -0.04), 0.03));
+    return opSmoothUnion(d, tuft, 0.06);
+}
+
+// Beak: upper and lower halves, two cones pointing forward (+z) from the face.
+float sdBeak(vec3 p) {
+    vec3 h = headSpace(p) - vec3(0.0, -0.04, 0.4);
+    // sdCone's axis is +y: swap y and z so it points along +z.
+    vec3 upper = (h - vec3(0.0, 0.03, 0.0)).xzy * vec3(1.0, 1.0, 1.0 / 0.7);
+    vec3 lower = (h - vec3(0.0, -0.05, 0.0)).xzy * vec3(1.0, 1.0, 1.0 / 0.55);
+    float du = (sdCone(upper, 0.28, 0.13) - 0.015) * 0.7;    // squashed in one axis: times the
+                                                              // smallest scale, a bound
+    float dl = (sdCone(lower, 0.2, 0.1) - 0.015) * 0.55;
+    return opSmoothUnion(du, dl, 0.03);
+}
+
+const vec3 EYE_CENTER = vec3(0.2, 0.1, 0.36);   // the right eye, in head space (left: mirrored)
+const vec3 EYE_RADII = vec3(0.075, 0.095, 0.06);
+
+float sdEyes(vec3 p) {
+    vec3 h = headSpace(p);
+    h.x = abs(h.x);
+    return sdEllipsoid(h - EYE_CENTER, EYE_RADII);
+}
+
+// A painted catchlight: the part of each eye facing up and forward is white.
+float catchlight(vec3 p) {
+    vec3 h = headSpace(p);
+    vec3 e = normalize((vec3(abs(h.x), h.yz) - EYE_CENTER) / EYE_RADII);
+    return smoothstep(0.93, 0.96, dot(e, normalize(vec3(0.25, 0.55, 0.8))));
+}
+
+// Pink cheeks below the eyes, how much at p (0 to 1).
+float blush(vec3 p) {
+    vec3 h = headSpace(p);
+    return 1.0 - smoothstep(0.05, 0.13, length(vec3(abs(h.x), h.yz) - vec3(0.3, -0.06, 0.3)));
+}
+
+// Legs and three toes per foot, orange like the beak.
+float sdFeet(vec3 p) {
+    vec3 f = vec3(abs(p.x), p.y, p.z) - vec3(0.28, 0.0, 0.15);
+    float leg = sdCapsule(f, vec3(0.0, 0.04, -0.02), vec3(0.0, 0.4, -0.08), 0.045);
+    float toes = sdCapsule(f, vec3(0.0, 0.04, 0.0), vec3(0.0, 0.04, 0.3), 0.04);
+    toes = min(toes, sdCapsule(f, vec3(0.0, 0.04, 0.0), vec3(0.2, 0.04, 0.22), 0.038));
+    toes = min(toes, sdCapsule(f, vec3(0.0, 0.04, 0.0), vec3(-0.18, 0.04, 0.23), 0.038));
+    return opSmoothUnion(leg, toes, 0.05);
+}
+
+float sdGroundPlane(vec3 p) { return sdPlane(p, vec3(0.0, 1.0, 0.0), 0.0); }
+
+float map(vec3 p) {
+    float d = sdFeathers(p);
+    d = opUnion(d, sdBeak(p));
+    d = opUnion(d, sdEyes(p));
+    d = opUnion(d, sdFeet(p));
+    return opUnion(d, sdGroundPlane(p));
+}
+
+int materialAt(vec3 p) {
+    float d = sdGroundPlane(p);
+    int m = MAT_GROUND;
+    float f = sdFeathers(p);
+    if (f < d) { d = f; m = MAT_FEATHER; }
+    float b = min(sdBeak(p), sdFeet(p));
+    if (b < d) { d = b; m = MAT_BEAK; }
+    if (sdEyes(p) < d) m = MAT_EYE;
+    return m;
+}
+
+#include "common/march.glsl"
+#include "common/shade.glsl"
+#include "common/camera.glsl"
+
+vec3 sky(vec3 rd) {
+    return mix(vec3(0.95, 0.90, 0.80), vec3(0.45, 0.65, 0.92), clamp(rd.y * 2.0 + 0.1, 0.0, 1.0));
+}
+
+vec3 albedo(int m, vec3 p) {
+    if (m == MAT_FEATHER) return mix(vec3(1.0, 0.78, 0.12), vec3(1.0, 0.45, 0.32), 0.6 * blush(p));
+    if (m == MAT_BEAK) return vec3(1.0, 0.42, 0.06);
+    if (m == MAT_EYE) return mix(vec3(0.02), vec3(1.0), catchlight(p));
+    // The ground: soft grass green with a faint checker to read the perspective.
+    float check = mod(floor(p.x * 1.0) + floor(p.z * 1.0), 2.0);
+    return mix(vec3(0.50, 0.70, 0.36), vec3(0.46, 0.66, 0.33), check);
+}
+
+vec3 shade(vec3 p, vec3 rd, float t) {
+    vec3 n = calcNormal(p, 5e-4);
+    int m = materialAt(p);
+    vec3 l = normalize(SUN_DIRECTION);
+    vec3 v = -rd;
+    float shadow = 1.0;
+#if EFFECT_SHADOWS
+    shadow = softShadow(p + n * 2e-3, l, 0.01, 6.0, 10.0);
+#endif
+    float occlusion = 1.0;
+#if EFFECT_AO
+    occlusion = ambientOcclusion(p, n);
+#endif
+    vec3 base = albedo(m, p);
+    vec3 light = vec3(1.25, 1.1, 0.9) * lambert(n, l) * shadow;           // the sun
+    light += vec3(0.35, 0.45, 0.65) * (0.5 + 0.5 * n.y) * occlusion;     // the sky
+    light += vec3(0.25, 0.3, 0.12) * clamp(-n.y, 0.0, 1.0) * occlusion;  // bounce off the grass
+    vec3 color = base * light;
+    // Fluffy feathers: a little light wraps round the silhouette (a rim term).
+    if (m == MAT_FEATHER) color += vec3(0.25, 0.18, 0.05) * pow(1.0 - max(dot(n, v), 0.0), 3.0) * occlusion;
+#if EFFECT_SPECULAR
+    float gloss = m == MAT_EYE ? 0.9 : (m == MAT_BEAK ? 0.25 : 0.05);
+    float shininess = m == MAT_EYE ? 80.0 : 24.0;
+    color += gloss * blinnPhong(n, l, v, shininess) * shadow;
+#endif
+    // Fade the far ground into the sky.
+    return mix(color, sky(rd), smoothstep(12.0, 28.0, t));
+}
+
+void mainImage(out vec4 fragColor, in vec2 fragCoord)
+{
+    vec3 ro = vec3(1.8, 1.6, 4.7);
+    vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, ro, vec3(0.0, 1.08, 0.0), 36.0);
+    MarchSettings s = defaultMarchSettings();
+    s.maxSteps = MAX_STEPS;
+    s.maxDistance = 40.0;
+    s.epsilon = 2e-4;
+    s.pixelFootprint = pixelFootprint(iResolution.xy, 36.0);
+    MarchResult r = march(ro, rd, s);
+
+    vec3 color = sky(rd);
+    if (r.hit) color = shade(ro + rd * r.t, rd, r.t);
+    color = pow(clamp(color, 0.0, 1.0), vec3(0.4545));   // linear to display (gamma 2.2)
+#if VIEW == 1 && EFFECT_AO
+    // The occlusion term as it multiplies the ambient light (no gamma), on black.
+    vec3 p = ro + rd * r.t;
+    color = r.hit ? vec3(ambientOcclusion(p, calcNormal(p, 5e-4))) : vec3(0.0);
+#elif VIEW == 2
+    color = r.stepCap ? vec3(1.0, 0.0, 0.0) : heatmap(float(r.steps) / 100.0);
+#endif
+    fragColor = vec4(color, 1.0);
+}
