@@ -51,7 +51,8 @@ void main( void )
 
 # Harness-only instrumentation, never exported: with `-D MARCH_STATS`, common/march.glsl keeps
 # per-pixel counters in globals (steps and step-cap flag of the pixel's first march, i.e. its
-# primary ray; distance evaluations of all its marches; whether the primary ray hit), and this
+# primary ray; every map() call the library makes in the pixel: marches, normals, shadows, AO;
+# whether the primary ray hit), and this
 # footer writes them instead of the colour: r = steps, g = evaluations, b = step cap (0/1),
 # a = hit (0/1). The shader itself is not edited.
 STATS_FOOTER = """
