@@ -99,8 +99,21 @@ MarchSettings defaultMarchSettings() {
     return MarchSettings(256, 100.0, 1e-3, 0.0, 1.2, 0.05, 1.0, 0.0, 8);
 }
 
-float marchThreshold(MarchSettings s, float t) {
-    return s.epsilon + s.pixelFootprint * t;
+#ifndef MARCH_FLOAT_ULPS
+#define MARCH_FLOAT_ULPS 4.0
+#endif
+
+float marchThreshold(MarchSettings s, float t, float originScale) {
+    float threshold = s.epsilon + s.pixelFootprint * t;
+#ifndef MARCH_NO_FLOAT_GUARD
+    threshold = max(threshold, MARCH_FLOAT_ULPS * 1.1920929e-7 * max(t, originScale));
+#endif
+    return threshold;
+}
+
+// The magnitude of the ray origin's coordinates, the float guard's floor when t is small.
+float marchOriginScale(vec3 ro) {
+    return max(max(abs(ro.x), abs(ro.y)), abs(ro.z));
 }
 
 MarchResult marchFixedStepImpl(vec3 ro, vec3 rd, MarchSettings s) {
@@ -110,7 +123,7 @@ MarchResult marchFixedStepImpl(vec3 ro, vec3 rd, MarchSettings s) {
         float d = map(ro + rd * t);
         r.steps++;
         r.evaluations++;
-        if (d < marchThreshold(s, t)) {
+        if (d < marchThreshold(s, t, marchOriginScale(ro))) {
             r.hit = true;
             r.t = t;
             return r;
@@ -139,7 +152,7 @@ MarchResult marchFixedStepBisectImpl(vec3 ro, vec3 rd, MarchSettings s) {
         float mid = 0.5 * (lo + hi);
         float d = map(ro + rd * mid);
         r.evaluations++;
-        if (d < marchThreshold(s, mid)) hi = mid;
+        if (d < marchThreshold(s, mid, marchOriginScale(ro))) hi = mid;
         else lo = mid;
     }
     r.t = hi;
@@ -156,7 +169,7 @@ MarchResult sphereTraceImpl(vec3 ro, vec3 rd, MarchSettings s) {
         float d = map(ro + rd * t);
         r.steps++;
         r.evaluations++;
-        if (d < marchThreshold(s, t)) {
+        if (d < marchThreshold(s, t, marchOriginScale(ro))) {
             r.hit = true;
             r.t = t;
             return r;
@@ -200,7 +213,7 @@ MarchResult sphereTraceOverRelaxedImpl(vec3 ro, vec3 rd, MarchSettings s) {
             stepLength = rPrev;
             continue;
         }
-        if (d < marchThreshold(s, t)) {
+        if (d < marchThreshold(s, t, marchOriginScale(ro))) {
             r.hit = true;
             r.t = t;
             return r;

@@ -72,3 +72,35 @@ def test_grazing_plane_at_the_default_step_cap(session):
     # horizon counted as ground (measured 134 pixels of a 160-pixel row).
     lost, extra = lost_and_extra(FOOTPRINT="1", MAX_STEPS="150")
     assert lost == 0.0 and 0 < extra <= W
+
+
+# (scale, epsilon): an epsilon below the float spacing of the scene's coordinates. On a sphere of
+# radius 100 (|p| ~ 100, float spacing 7.6e-6) an epsilon of 1e-6 cannot be reached: t + d rounds
+# back to t and the ray stalls; at t = 1e5 and 1e6 even the default 1e-3 is below the spacing of t.
+BELOW_SPACING = [(100.0, "1e-6"), (1.0, "1e-7"), (33333.0, "1e-3"), (333333.0, "1e-3")]
+
+
+@pytest.mark.parametrize("scale,epsilon", BELOW_SPACING)
+def test_epsilon_below_float_spacing_is_guarded(session, scale, epsilon):
+    # Without the library's float guard the hazard is real: measured 47-64% of the sphere's
+    # pixels end on the step cap, 4.4-7.5% of all pixels are wrong.
+    raw = march_sphere(session, scale, EPSILON=epsilon, MARCH_NO_FLOAT_GUARD="1")
+    assert raw["step_cap_of_hits"] > 0.3 and raw["mismatch"] > 0.02, raw
+    # With it (threshold >= 4 ulps of max(t, |ro|)) the image matches the analytic one: measured
+    # no mismatched pixel, depth within 0.003 pixel footprints.
+    guarded = march_sphere(session, scale, EPSILON=epsilon)
+    assert guarded["mismatch"] == 0.0 and guarded["step_cap_of_hits"] == 0.0, guarded
+    assert guarded["depth_max"] < 0.01, guarded
+
+
+def test_raymarch_check_reports_the_stalled_rays(session):
+    from harness.check import check_shader
+
+    stalled = check_shader(
+        session, HARD / "far_sphere.glsl", [(W, H)], [0.0],
+        {"SCALE": "100.0", "EPSILON": "1e-6", "MARCH_NO_FLOAT_GUARD": "1"},
+    )[0]  # fmt: skip
+    guarded = check_shader(
+        session, HARD / "far_sphere.glsl", [(W, H)], [0.0], {"SCALE": "100.0", "EPSILON": "1e-6"}
+    )[0]
+    assert stalled.step_cap_share > 0.05 and guarded.step_cap_share == 0.0
