@@ -94,6 +94,8 @@ float sdPlane(vec3 p, vec3 n, float h) {
 // Inside, that estimate overshoots (by up to 0.32 for r = (1, 0.5, 0.25)), so inside this uses
 // (k0 - 1) * min(r), which is 1-Lipschitz and so a proven bound. Both are 0 on the surface with
 // gradients along the same normal, so normals by central differences are unaffected.
+// Note: a bound is not the same as 1-Lipschitz: outside, the gradient of the estimate reaches ~2
+// far out along the long axis (measured), while its value stays below the true distance.
 float sdEllipsoid(vec3 p, vec3 r) {
     float k0 = length(p / r);
     if (k0 < 1.0) return (k0 - 1.0) * min(r.x, min(r.y, r.z));

@@ -1,0 +1,66 @@
+// common/displace.glsl: displacing a distance field by a function, and marching it safely.
+//
+// Sources: the thesis, chapter 3.3.4 (Code 6: d = sdf(p) + displacement(p); Code 7 and
+// Figure 19: a wave on the sphere's spherical coordinates); Hart 1996, "Sphere tracing"
+// (Lipschitz functions: a function with Lipschitz constant L, divided by L, is a distance bound);
+// Inigo Quilez, "Distance functions", section "Displacement".
+//
+// Why the sum needs care: sdf is 1-Lipschitz; a displacement with Lipschitz constant L_disp makes
+// the sum (1 + L_disp)-Lipschitz (|grad(a + b)| <= |grad a| + |grad b|). A function f with
+// Lipschitz constant L satisfies |f(p)| <= L * (distance from p to the zero set of f), so
+// f / L never overshoots the surface: march with the step scaled by safeStepScale(L_disp).
+// The zero set (the displaced surface) does not change when the field is scaled.
+
+#ifndef DISPLACE_GLSL
+#define DISPLACE_GLSL
+
+// Code 6: the displaced field. Not a distance: (1 + L_disp)-Lipschitz.
+float opDisplace(float d, float displacement) { return d + displacement; }
+
+// The factor 1 / (1 + L_disp) that turns opDisplace's result into a bound (Hart 1996).
+float safeStepScale(float lipschitzOfDisplacement) { return 1.0 / (1.0 + max(lipschitzOfDisplacement, 0.0)); }
+
+// The displaced field already scaled to a bound: safe to sphere-trace at full step.
+float opDisplaceSafe(float d, float displacement, float lipschitzOfDisplacement) {
+    return (d + displacement) * safeStepScale(lipschitzOfDisplacement);
+}
+
+// Sinusoidal displacement a sin(f x) sin(f y) sin(f z) (IQ's displacement example).
+float dispSinWave(vec3 p, float f, float a) { return a * sin(f * p.x) * sin(f * p.y) * sin(f * p.z); }
+
+// Its Lipschitz constant, a * f (for a, f >= 0). The gradient is a f (cx sy sz, sx cy sz,
+// sx sy cz); its squared length, in u_i = sin^2, is multilinear in (u1, u2, u3) in [0, 1]^3, so
+// its maximum is at a corner, where it is 1 (e.g. x = 0, y = z = pi / 2f). The componentwise
+// bound a f sqrt(3) also holds but is sqrt(3) times looser (and 1.7x slower to march).
+float dispSinWaveLipschitz(float f, float a) { return abs(a * f); }
+
+// Spherical angles of p about centre c: x = polar angle from +y in [0, pi], y = azimuth
+// atan(z, x) in (-pi, pi] (the thesis's Code 7 sphereUV). The polar angle is atan(rho_xz, y),
+// not acos(y / |q|): acos is ill-conditioned near the poles, and Mesa's acos is off by up to
+// 1.6e-4 rad (measured on llvmpipe) where its atan is good to 3e-6. Undefined at p == c.
+vec2 sphericalAngles(vec3 p, vec3 c) {
+    vec3 q = p - c;
+    return vec2(atan(length(q.xz), q.y), atan(q.z, q.x));
+}
+
+// Code 7's wave on the sphere: a sin(f polar) cos(f azimuth). Use an integer f so the azimuth's
+// seam at +-pi stays continuous.
+float dispSphericalWave(vec3 p, vec3 c, float f, float a) {
+    vec2 ang = sphericalAngles(p, c);
+    return a * sin(f * ang.x) * cos(f * ang.y);
+}
+
+// The length of its gradient at p (a local Lipschitz constant): the angles' gradients have
+// lengths 1 / rho (polar, rho = |p - c|) and 1 / rho_axis (azimuth, rho_axis = distance from the
+// y axis through c), so |grad| <= |a| f sqrt(1/rho^2 + 1/rho_axis^2). It grows without bound
+// towards the poles, where the pattern pinches: no global step scale is safe there. Scale the
+// step with the value at the smallest rho_axis the march can meet near the surface, or accept
+// the small overshoot the thesis describes.
+float dispSphericalWaveLipschitz(vec3 p, vec3 c, float f, float a) {
+    vec3 q = p - c;
+    float rho = max(length(q), 1e-6);
+    float rhoAxis = max(length(q.xz), 1e-6);
+    return abs(a) * f * sqrt(1.0 / (rho * rho) + 1.0 / (rhoAxis * rhoAxis));
+}
+
+#endif // DISPLACE_GLSL

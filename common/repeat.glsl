@@ -1,0 +1,122 @@
+// common/repeat.glsl: domain repetition, folding space into cells so one shape appears many times.
+//
+// Sources: the thesis, chapter 3.3.3 (Figure 17's round and mod forms, Figure 18's
+// p - gap * round(p / gap)); Inigo Quilez, "Domain repetition" (iquilezles.org/articles/
+// sdfrepetition) for limited repetition and for checking neighbour cells; hg_sdf
+// (mercury.sexy/hg_sdf) for pMod1 / pModMirror1 / pModInterval1, which return the cell id and
+// change p in place.
+//
+// Cells: cell c (integer-valued) covers [s (c - 1/2), s (c + 1/2)) on each axis, centre s c.
+// Functions named pMod* return the cell id and leave the local point p - s c, in [-s/2, s/2], in
+// p. They use floor(p / s + 0.5), so a point exactly on a boundary belongs to the upper cell
+// wherever p / s rounds correctly (IEEE division; checked on llvmpipe up to |p| = 1e5); opRepeat
+// uses GLSL round(), whose choice at exactly .5 the spec leaves to the implementation. Either
+// choice is a valid cell: the local point is then +s/2 or -s/2 and the field is the same.
+//
+// Lipschitz: folding is 1-Lipschitz piecewise (a translation inside each cell), so the result is a
+// bound wherever the shape's nearest copy lies in the point's own cell: true when each cell holds
+// a shape symmetric about its cell centre (on each axis) that fits in the cell. For anything else
+// (off-centre or asymmetric content) use the neighbour check at the end of this file.
+// Mirrored repetition is continuous across cell faces, so it keeps a bound for any content.
+//
+// Float range: the local point is p - s c with an error of about one float spacing of p. At
+// |p| = 1e5 that spacing is 2^-7 = 0.0078 (float32 has 24 significant bits), so a repeated field
+// that far from the origin is quantised to ~0.008; at |p| = 1e6 to 0.06. Keep scenes near the
+// origin (or repeat in a camera-relative frame) when the cell content is small.
+
+#ifndef REPEAT_GLSL
+#define REPEAT_GLSL
+
+// Infinite repetition with spacing s: the thesis's Figure 18 form, p - s round(p / s).
+float opRepeat(float p, float s) { return p - s * round(p / s); }
+vec2 opRepeat(vec2 p, float s) { return p - s * round(p / s); }
+vec3 opRepeat(vec3 p, float s) { return p - s * round(p / s); }
+vec3 opRepeat(vec3 p, vec3 s) { return p - s * round(p / s); }
+
+// The same repetition with mod (Figure 17's mod(uv, 1.) - 0.5, centred so cell 0 sits at the
+// origin): mod(p + s/2, s) - s/2. GLSL's mod is x - y floor(x / y), so it is right for p < 0.
+float opRepeatMod(float p, float s) { return mod(p + 0.5 * s, s) - 0.5 * s; }
+vec2 opRepeatMod(vec2 p, float s) { return mod(p + 0.5 * s, s) - 0.5 * s; }
+vec3 opRepeatMod(vec3 p, float s) { return mod(p + 0.5 * s, s) - 0.5 * s; }
+
+// Cell id of p with spacing s (boundaries go to the upper cell).
+float repeatCell(float p, float s) { return floor(p / s + 0.5); }
+vec2 repeatCell(vec2 p, float s) { return floor(p / s + 0.5); }
+vec3 repeatCell(vec3 p, float s) { return floor(p / s + 0.5); }
+
+// hg_sdf style: p becomes the local point in its cell, the cell id is returned.
+float pMod1(inout float p, float s) {
+    float c = floor(p / s + 0.5);
+    p -= s * c;
+    return c;
+}
+vec2 pMod2(inout vec2 p, vec2 s) {
+    vec2 c = floor(p / s + 0.5);
+    p -= s * c;
+    return c;
+}
+vec3 pMod3(inout vec3 p, vec3 s) {
+    vec3 c = floor(p / s + 0.5);
+    p -= s * c;
+    return c;
+}
+
+// Limited repetition (IQ): cells -lim .. lim only (lim >= 0, integer-valued, per axis); points
+// beyond the last cell see the last cell's copy, so the end copies are not cut off.
+vec2 opRepeatLimited(vec2 p, float s, vec2 lim) { return p - s * clamp(floor(p / s + 0.5), -lim, lim); }
+vec3 opRepeatLimited(vec3 p, float s, vec3 lim) { return p - s * clamp(floor(p / s + 0.5), -lim, lim); }
+
+// hg_sdf pModInterval1: repetition limited to cells start .. stop (start <= stop, integers);
+// returns the (clamped) cell id, leaves the local point in p.
+float pModInterval1(inout float p, float s, float start, float stop) {
+    float c = clamp(floor(p / s + 0.5), start, stop);
+    p -= s * c;
+    return c;
+}
+
+// Mirrored repetition (hg_sdf pModMirror1): as pMod1, but every odd cell is mirrored, so the
+// field is continuous across cell faces even for content that is not symmetric. (hg_sdf mirrors
+// the even cells instead; here cell 0 is left as it is.)
+float pModMirror1(inout float p, float s) {
+    float c = floor(p / s + 0.5);
+    p -= s * c;
+    p *= 1.0 - 2.0 * mod(c, 2.0); // mod(c, 2) is 0 or 1 for negative c too
+    return c;
+}
+vec3 opRepeatMirror(vec3 p, float s) {
+    vec3 c = floor(p / s + 0.5);
+    vec3 q = p - s * c;
+    return q * (1.0 - 2.0 * mod(c, 2.0)); // even cells as they are, odd cells mirrored
+}
+
+// Repetition that checks neighbour cells (IQ, "Domain repetition", "the correct way"): for
+// content that is off-centre or not symmetric within its cell, the nearest copy may be in the
+// next cell. Taking the min over the 2 nearest cells per axis (2^3 = 8 in 3D) is exact for
+// any shape that lies inside its own cell when every cell holds the same shape (per axis, the
+// nearest copy's cell is round((p - x) / s) for some |x| <= s/2: the own cell or the neighbour
+// on p's side). With content that differs from cell to cell it is an approximation, exact where
+// the nearest content is in one of the 8 cells checked. Cost: 8 evaluations instead of 1.
+//
+// GLSL has no function arguments, so this gives the cells to visit:
+//   float d = 1e20;
+//   for (int k = 0; k < 8; k++) {
+//       vec3 c = repeatNeighbourCell(p, s, k);
+//       d = min(d, myCellSdf(p - s * c, c));   // local point, cell id (for per-cell variation)
+//   }
+// or, with a function `float myCellSdf(vec3 q, vec3 c)`: OP_REPEAT_NEIGHBOURS(d, p, s, myCellSdf).
+vec3 repeatNeighbourCell(vec3 p, float s, int k) {
+    vec3 c = floor(p / s + 0.5);
+    vec3 side = step(c * s, p) * 2.0 - 1.0; // +1 when p is in the upper half of its cell, else -1
+    vec3 pick = vec3(float(k & 1), float((k >> 1) & 1), float((k >> 2) & 1));
+    return c + pick * side;
+}
+vec2 repeatNeighbourCell(vec2 p, float s, int k) {
+    vec2 c = floor(p / s + 0.5);
+    vec2 side = step(c * s, p) * 2.0 - 1.0;
+    vec2 pick = vec2(float(k & 1), float((k >> 1) & 1));
+    return c + pick * side;
+}
+
+#define OP_REPEAT_NEIGHBOURS(result, p, s, cellSdf) { result = 1e20; for (int k_ = 0; k_ < 8; k_++) { vec3 c_ = repeatNeighbourCell((p), (s), k_); result = min(result, cellSdf((p) - (s) * c_, c_)); } }
+
+#endif // REPEAT_GLSL
