@@ -62,6 +62,15 @@ def _add_frame_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--ssaa", type=int, default=1, metavar="N", help="render N times larger, average down")
 
 
+def _add_effect_options(p: argparse.ArgumentParser) -> None:
+    on_help = "turn a declared effect on: -D EFFECT_NAME=1 (shadows, ao, fog, ...; repeatable)"
+    p.add_argument("--effect", dest="effects_on", action="append", default=[], metavar="NAME", help=on_help)
+    off_help = "turn an effect off: -D EFFECT_NAME=0 (repeatable)"
+    p.add_argument(
+        "--no-effect", dest="effects_off", action="append", default=[], metavar="NAME", help=off_help
+    )
+
+
 def _frame_settings(args) -> FrameSettings:
     return FrameSettings(
         width=args.size[0],
@@ -91,6 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--frames", type=int, default=1, metavar="N", help="render N frames of a sequence")
     r.add_argument("--fps", type=float, default=30.0, metavar="F", help="frame rate of a sequence")
     _add_shader_options(r)
+    _add_effect_options(r)
 
     sub.add_parser("info", help="print the renderer, GL version and limits")
 
@@ -113,6 +123,33 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--json", type=Path, default=None, metavar="FILE", help="also write the rows as JSON")
     _add_shader_options(c)
 
+    x = sub.add_parser("export", help="one self-contained Shadertoy Image tab (or --json with a Common tab)")
+    x.add_argument("shader", type=Path)
+    x.add_argument("-o", "--output", type=Path, default=None, help="write here (default: print)")
+    x.add_argument(
+        "--json", action="store_true", help="Shadertoy's JSON format, the library in a Common pass"
+    )
+    x.add_argument("--no-check", action="store_true", help="skip the glslangValidator GLSL ES 3.00 check")
+    _add_shader_options(x)
+    _add_effect_options(x)
+
+    e = sub.add_parser("effects", help="cost and image change of each effect a shader declares")
+    e.add_argument(
+        "shader", type=Path, nargs="?", help="default: every manifest figure that declares effects"
+    )
+    e.add_argument("--size", nargs=2, type=int, default=[160, 90], metavar=("W", "H"))
+    e.add_argument("--time", type=float, default=0.0, help="iTime in seconds (with SHADER)")
+    e.add_argument("--repeats", type=int, default=5, metavar="N", help="draws per timing (median)")
+    e.add_argument(
+        "--only", action="append", default=[], metavar="NAME", help="manifest figures matching NAME"
+    )
+    _add_shader_options(e)
+
+    g = sub.add_parser("gallery", help="a static page with every figure's export running live in WebGL2")
+    g.add_argument("-o", "--output", type=Path, default=Path("out/gallery"), metavar="DIR")
+    g.add_argument("--size", nargs=2, type=int, default=None, metavar=("W", "H"), help="default: golden size")
+    g.add_argument("--only", action="append", default=[], metavar="NAME", help="figures matching NAME")
+
     b = sub.add_parser("bench-harness", help="time the harness itself against the draw (and wgpu-shadertoy)")
     b.add_argument("--repeats", type=int, default=7)
     b.add_argument("--size", nargs=2, type=int, default=[640, 360], metavar=("W", "H"))
@@ -121,8 +158,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _cmd_render(args) -> int:
+    from .cli_export import apply_effect_options
     from .cli_render import render_command
 
+    apply_effect_options(args)
     return render_command(args, _frame_settings(args))
 
 
@@ -174,6 +213,24 @@ def _cmd_check(args) -> int:
     return 0
 
 
+def _cmd_export(args) -> int:
+    from .cli_export import export_command
+
+    return export_command(args)
+
+
+def _cmd_effects(args) -> int:
+    from .cli_export import effects_command
+
+    return effects_command(args)
+
+
+def _cmd_gallery(args) -> int:
+    from .cli_export import gallery_command
+
+    return gallery_command(args)
+
+
 def _cmd_bench_harness(args) -> int:
     from .bench_harness import run_bench_harness
 
@@ -186,6 +243,9 @@ COMMANDS = {
     "info": _cmd_info,
     "figures": _cmd_figures,
     "check": _cmd_check,
+    "export": _cmd_export,
+    "effects": _cmd_effects,
+    "gallery": _cmd_gallery,
     "bench-harness": _cmd_bench_harness,
 }
 
