@@ -37,6 +37,7 @@
 #define TESSERACT_ROTATE 1
 #endif
 
+#include "common/time.glsl"
 #include "common/debug.glsl"
 #include "common/sdf2d.glsl"
 #include "common/sdf3d.glsl"
@@ -182,13 +183,13 @@ vec2 transformScene(vec3 p) {
     float t = iTime;
     vec2 r = vec2(sdPlane(p, vec3(0.0, 1.0, 0.0), 0.0), 0.0);
     // Translation: evaluate at p - offset; the box bobs up and down.
-    vec3 q = opTranslate(p, vec3(-2.2, 0.9 + 0.35 * sin(2.0 * t), 0.0));
+    vec3 q = opTranslate(p, vec3(-2.2, 0.9 + 0.35 * sin(timePhase(t, 2.0)), 0.0));
     r = closer(r, vec2(sdRoundBox(q, TRANSFORM_BOX, 0.08), 1.0));
     // Rotation: evaluate at R^T p; the box tumbles about a tilted axis.
-    q = opRotate(opTranslate(p, vec3(0.0, 1.1, 0.0)), rotAxis(normalize(vec3(1.0, 1.0, 0.3)), 0.7 + 0.8 * t));
+    q = opRotate(opTranslate(p, vec3(0.0, 1.1, 0.0)), rotAxis(normalize(vec3(1.0, 1.0, 0.3)), 0.7 + timePhase(t, 0.8)));
     r = closer(r, vec2(sdRoundBox(q, TRANSFORM_BOX, 0.08), 2.0));
     // Uniform scale s: s * sdf(p / s); the box breathes between 0.55 and 1.25 times its size.
-    float s = 0.9 + 0.35 * sin(1.5 * t + 1.0);
+    float s = 0.9 + 0.35 * sin(timePhase(t, 1.5) + 1.0);
     q = opScalePoint(opTranslate(p, vec3(2.2, 1.3, 0.0)), s);
     r = closer(r, vec2(opScaleDist(sdRoundBox(q, TRANSFORM_BOX, 0.08), s), 3.0));
     return r;
@@ -202,7 +203,7 @@ float tesseractW() {
 #ifdef TESSERACT_W
     return float(TESSERACT_W);
 #else
-    return 1.3 * TESSERACT_HALF_SIZE * sin(0.5 * iTime);
+    return 1.3 * TESSERACT_HALF_SIZE * sin(timePhase(iTime, 0.5));
 #endif
 }
 
@@ -214,7 +215,7 @@ vec4 tesseractPoint(vec3 p) {
 #if TESSERACT_ROTATE
     const vec3 u = vec3(0.57735027);
     float a = dot(q.xyz, u);
-    vec2 turned = opRotate(vec2(a, q.w), 0.35 * iTime);
+    vec2 turned = opRotate(vec2(a, q.w), timePhase(iTime, 0.35));
     q = vec4(q.xyz + (turned.x - a) * u, turned.y);
 #endif
     return q;
@@ -299,7 +300,7 @@ void camera(out vec3 eye, out vec3 target, out float fov) {
     eye = vec3(0.0, 0.9, 3.6); target = vec3(0.0); fov = 45.0;
 #endif
     // Circle the target about the vertical axis.
-    eye = target + rotY(float(ORBIT_SPEED) * iTime) * (eye - target);
+    eye = target + rotY(timePhase(iTime, float(ORBIT_SPEED))) * (eye - target);
 }
 
 vec3 render3D(vec2 fragCoord) {

@@ -43,6 +43,7 @@
 #define PLOT_K 1.0
 #endif
 
+#include "common/time.glsl"
 #include "common/debug.glsl"
 #include "common/sdf2d.glsl"
 #include "common/ops.glsl"
@@ -52,7 +53,7 @@
 
 float blendK(float k) {
 #if ANIMATE_K
-    return k * (1.0 + 0.8 * sin(iTime));
+    return k * (1.0 + 0.8 * sin(timePhase(iTime, 1.0)));
 #else
     return k;
 #endif
@@ -198,7 +199,7 @@ vec3 shadeHit(vec3 p, vec3 rd) {
 
 vec3 render3D(vec2 fragCoord) {
     vec3 target = vec3(0.0, -0.1, 0.0);
-    vec3 eye = target + rotY(0.25 * sin(float(ORBIT_SPEED) * iTime)) * vec3(0.8, 2.6, 6.0);
+    vec3 eye = target + rotY(0.25 * sin(timePhase(iTime, float(ORBIT_SPEED)))) * vec3(0.8, 2.6, 6.0);
     vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, eye, target, 40.0);
     MarchSettings s = defaultMarchSettings();
     s.maxDistance = 30.0;

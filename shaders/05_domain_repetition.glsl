@@ -38,6 +38,7 @@
 #define ORBIT_SPEED 0.15
 #endif
 
+#include "common/time.glsl"
 #include "common/debug.glsl"
 #include "common/sdf2d.glsl"
 #include "common/sdf3d.glsl"
@@ -158,11 +159,12 @@ vec3 render3D(vec2 fragCoord) {
     vec3 eye, target;
 #if VIEW == 5
     // Between the rows of spheres, looking down a diagonal of the lattice, flying along -z.
-    eye = vec3(3.25, 2.4, -float(FLY_SPEED) * iTime);
+    // Wrapped every 64 cells: the lattice repeats, so only the cells' colours jump, once per 64.
+    eye = vec3(3.25, 2.4, -timeOffset(iTime, float(FLY_SPEED), 64.0 * LATTICE_GAP));
     target = eye + vec3(-1.6, -0.9, -4.0);
 #else
     target = vec3(0.0, VIEW == 6 ? 1.5 : 0.4, 0.0);
-    eye = target + rotY(0.6 + float(ORBIT_SPEED) * iTime) * (VIEW == 6 ? vec3(0.0, 4.5, 9.5) : vec3(0.0, 3.5, 6.5));
+    eye = target + rotY(0.6 + timePhase(iTime, float(ORBIT_SPEED))) * (VIEW == 6 ? vec3(0.0, 4.5, 9.5) : vec3(0.0, 3.5, 6.5));
 #endif
     vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, eye, target, 50.0);
     MarchSettings s = defaultMarchSettings();

@@ -69,6 +69,7 @@
 #endif
 #endif
 
+#include "common/time.glsl"
 #include "common/sdf3d.glsl"
 #include "common/displace.glsl"
 #include "common/transform.glsl"
@@ -80,7 +81,7 @@ const vec3 LIGHT_DIRECTION = vec3(0.57735027, 0.57735027, 0.57735027); // normal
 
 // The sphere turns about its axis in Shadertoy; the manifest renders at fixed times.
 vec3 sphereLocal(vec3 p) {
-    return SPHERE_CENTER + opRotate(p - SPHERE_CENTER, rotY(ROTATION_SPEED * iTime));
+    return SPHERE_CENTER + opRotate(p - SPHERE_CENTER, rotY(timePhase(iTime, ROTATION_SPEED)));
 }
 
 // Code 7, corrected: the sphere's distance plus the wave on its spherical angles.

@@ -31,6 +31,7 @@
 #define BLEND 0.18
 #endif
 
+#include "common/time.glsl"
 #include "common/sdf3d.glsl"
 #include "common/ops.glsl"
 #include "common/transform.glsl"
@@ -45,8 +46,8 @@ const vec3 SUN_DIRECTION = vec3(0.48, 0.75, 0.45);   // normalized below
 const vec3 HEAD_CENTER = vec3(0.0, 1.72, 0.12);
 
 // The animation (in Shadertoy; the manifest renders t = 0): a small hop and a turn of the head.
-float bob() { return 0.04 * abs(sin(2.4 * iTime)); }
-float headTurn() { return 0.35 * sin(0.9 * iTime); }
+float bob() { return 0.04 * abs(sin(timePhase(iTime, 2.4))); }
+float headTurn() { return 0.35 * sin(timePhase(iTime, 0.9)); }
 
 // The head's frame: head, beak and eyes turn together about the vertical through the neck.
 vec3 headSpace(vec3 p) {
