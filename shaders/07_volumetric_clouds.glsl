@@ -1,0 +1,251 @@
+// Chapter 4: volumetric clouds (thesis Figure 1, Algorithm 4, sections 4.1-4.3).
+//
+// A sky with a layer of cumulus lit by the sun, drifting with iTime. Clouds are not surfaces, so
+// the ray does not stop at one: it goes through the volume and, at each of a fixed number of even
+// steps, reads the density (an inverted SDF, thesis 4.1), attenuates what lies behind by
+// Beer-Lambert, and adds the sunlight and skylight scattered toward the eye. That is the thesis's
+// Algorithm 4 made right: the ray is clipped to the cloud layer's slab first, the step is fixed
+// (slab length / CLOUD_STEPS, never the distance to a surface), MarchDistance advances every step,
+// and the loop accumulates density, transmittance and light instead of stopping at a hit.
+//
+// Sources: Schneider & Vos 2015 (density model, height gradient, erosion, powder), Hillaire 2016
+// (energy-conserving integration, dual-lobe phase, multiple-scattering octaves), Henyey &
+// Greenstein 1941 (phase), Jarzynski & Olano 2020 (hashes), Kasten & Young 1989 (air mass),
+// Narkowicz 2015 (ACES tone curve). The library: common/noise.glsl, common/volume.glsl.
+//
+// Cost: CLOUD_STEPS density samples per pixel, each followed by LIGHT_STEPS cheaper ones toward
+// the sun where the density is not zero; docs/clouds.md has the times and errors measured.
+
+// ---- Knobs -------------------------------------------------------------------------------------
+#ifndef CLOUD_STEPS
+#define CLOUD_STEPS 64          // view-ray steps through the cloud slab
+#endif
+#ifndef LIGHT_STEPS
+#define LIGHT_STEPS 6           // taps toward the sun per step (self-shadowing)
+#endif
+#ifndef CLOUD_DENSITY
+#define CLOUD_DENSITY 1.0       // multiplies the extinction (1.0 = 12 per km in the cores)
+#endif
+#ifndef CLOUD_COVERAGE
+#define CLOUD_COVERAGE 0.45     // 0 = clear sky, 1 = overcast
+#endif
+#ifndef PHASE_G
+#define PHASE_G 0.6             // Henyey-Greenstein anisotropy of the forward lobe, in (-1, 1)
+#endif
+#ifndef ENERGY_CONSERVING
+#define ENERGY_CONSERVING 1     // 1 = Hillaire's integration over a step, 0 = the naive sum
+#endif
+#ifndef JITTER
+#define JITTER 1                // 1 = per-pixel random start offset (noise instead of bands)
+#endif
+#ifndef JITTER_ANIMATE
+#define JITTER_ANIMATE 1        // 1 = the offset changes with iFrame
+#endif
+#ifndef SUN_ELEVATION
+#define SUN_ELEVATION 14.0      // degrees above the horizon
+#endif
+#ifndef SUN_AZIMUTH
+#define SUN_AZIMUTH 22.0        // degrees to the right of the view direction
+#endif
+#ifndef CAMERA_HEIGHT
+#define CAMERA_HEIGHT 0.3       // km; the clouds fill 1.0-3.0 km
+#endif
+#ifndef CAMERA_PITCH
+#define CAMERA_PITCH 16.0       // degrees above the horizon
+#endif
+#ifndef WIND_SPEED
+#define WIND_SPEED 0.25         // km per second of iTime (fast, to see the drift)
+#endif
+#ifndef MIN_TRANSMITTANCE
+#define MIN_TRANSMITTANCE 0.01  // stop marching (and call the rest opaque) below this
+#endif
+// Output: 0 = the picture. Test views (linear values, not tone mapped):
+// 1 = transmittance after 1/3, 2/3 and all of the steps (r, g, b);
+// 2 = optical depth, final transmittance, steps taken / CLOUD_STEPS;
+// 3 = the background alone (sky, sun, ground; no clouds), tone mapped as the picture;
+// 4 = the picture's linear radiance, before tone mapping;
+// 5 = the extinction sigma_t (1/km) at the eye, with and without the erosion detail (r, g).
+#ifndef CLOUD_OUTPUT
+#define CLOUD_OUTPUT 0
+#endif
+
+#ifndef EFFECT_SCATTERING
+#define EFFECT_SCATTERING 1     // 0 = clouds only absorb (Beer-Lambert over the sky): no light
+#endif
+
+#ifndef LOOP_ZERO
+#define LOOP_ZERO min(iFrame, 0)
+#endif
+#include "common/volume.glsl"
+#include "common/camera.glsl"
+#include "common/time.glsl"
+
+
+// ---- Scene constants ---------------------------------------------------------------------------
+const float PI = 3.14159265358979;
+const float CLOUD_BOTTOM = 1.0;      // km
+const float CLOUD_TOP = 3.0;         // km
+const float CLOUD_TILE = 96.0;       // km: every noise repeats after this in x and z
+const float MAX_DISTANCE = 45.0;     // km: the march stops here (the slab meets the horizon)
+const float HAZE_DISTANCE = 40.0;    // km: aerial perspective blends clouds into the horizon
+const float SUN_IRRADIANCE = 25.0;
+const float CLOUD_ALBEDO = 0.98;     // sigma_s / sigma_t for water droplets (nearly no absorption)
+const float PHASE_G_BACK = -0.25;    // the weak back-scattering lobe
+const float LIGHT_DISTANCE = 1.6;    // km reached by the light march
+const int SCATTER_OCTAVES = 3;
+
+vec3 sunDirection() {
+    float el = radians(float(SUN_ELEVATION)), az = radians(float(SUN_AZIMUTH));
+    return vec3(sin(az) * cos(el), sin(el), -cos(az) * cos(el));
+}
+
+// Sunlight after the air in front of it: Rayleigh-like reddening by the relative air mass of
+// Kasten & Young 1989, m = 1 / (sin h + 0.50572 (h + 6.07995)^-1.6364), h in degrees (m = 38 at
+// the horizon; finite below it because h is clamped at 0).
+vec3 sunColor(vec3 sun) {
+    float h = max(degrees(asin(clamp(sun.y, -1.0, 1.0))), 0.0);
+    float airMass = 1.0 / (sin(radians(h)) + 0.50572 * pow(h + 6.07995, -1.6364));
+    return exp(-vec3(0.011, 0.028, 0.064) * airMass);
+}
+
+// The sky without clouds: a zenith-to-horizon gradient, a Mie-like glow around the sun (a
+// Henyey-Greenstein lobe), the sun's disc, and a hazy ground below the horizon.
+vec3 skyColor(vec3 rd, vec3 sun) {
+    vec3 sunLight = sunColor(sun);
+    float mu = dot(rd, sun);
+    float up = max(rd.y, 0.0);
+    vec3 zenith = vec3(0.09, 0.24, 0.62), horizon = vec3(0.55, 0.68, 0.85);
+    vec3 sky = mix(horizon, zenith, pow(up, 0.45));
+    // Mie glow: a forward lobe g = 0.76 around the sun, weaker toward the zenith.
+    float glowG = 0.76, glowDen = 1.0 + glowG * glowG - 2.0 * glowG * mu;
+    float glow = (1.0 - glowG * glowG) / (4.0 * PI * glowDen * sqrt(glowDen));
+    sky += sunLight * glow * 0.35 * (1.0 - 0.6 * up);
+    sky *= mix(vec3(1.0), sunLight, 0.35); // a low sun warms the whole sky a little
+    if (rd.y < 0.0) {
+        // Ground: dark fields, fading into the horizon haze with distance.
+        float dist = CAMERA_HEIGHT / max(-rd.y, 1e-4);
+        vec3 ground = vec3(0.05, 0.075, 0.04) * (0.4 + 3.0 * sunLight * max(sun.y, 0.0));
+        return mix(ground, horizon * mix(vec3(1.0), sunLight, 0.35), 1.0 - exp(-dist / 14.0));
+    }
+    float disc = smoothstep(0.99985, 0.99993, mu);
+    return sky + sunLight * disc * 40.0;
+}
+
+CloudLayer sceneClouds() {
+    // The wind offset is wrapped to the tile, where every noise repeats, per axis: exact drift
+    // at any iTime (common/time.glsl keeps the wrap itself precise up to iTime = 2^24 s).
+    float speed = float(WIND_SPEED);
+    vec3 wind = vec3(timeOffset(iTime, speed, CLOUD_TILE), 0.0, timeOffset(iTime, 0.3 * speed, CLOUD_TILE));
+    return CloudLayer(CLOUD_BOTTOM, CLOUD_TOP, float(CLOUD_COVERAGE), 12.0 * float(CLOUD_DENSITY), 0.7,
+                      wind, CLOUD_TILE);
+}
+
+struct CloudMarch {
+    vec3 light;          // in-scattered radiance reaching the eye
+    float transmittance; // of the whole march
+    float opticalDepth;
+    float tThird, tTwoThirds; // transmittance after 1/3 and 2/3 of the steps
+    float stepsTaken;
+};
+
+// Algorithm 4, made right: fixed steps through the slab, accumulating light and transmittance.
+CloudMarch marchClouds(vec3 ro, vec3 rd, vec3 sun, float jitter) {
+    CloudMarch m = CloudMarch(vec3(0.0), 1.0, 0.0, -1.0, -1.0, 0.0);
+    CloudLayer layer = sceneClouds();
+    vec2 span = raySlabInterval(ro, rd, CLOUD_BOTTOM, CLOUD_TOP, MAX_DISTANCE);
+    if (span.x >= span.y) {
+        m.tThird = m.tTwoThirds = 1.0;
+        return m;
+    }
+    float dt = (span.y - span.x) / float(CLOUD_STEPS);
+#if EFFECT_SCATTERING
+    float cosTheta = dot(rd, sun);
+    vec3 sunLight = sunColor(sun) * SUN_IRRADIANCE;
+    vec3 haze = skyColor(vec3(rd.x, max(rd.y, 0.0), rd.z), sun);
+#endif
+    for (int i = LOOP_ZERO; i < CLOUD_STEPS; i++) {
+        // The sample sits at `jitter` of its step: 0.5 (the midpoint rule) or a per-pixel offset.
+        float t = span.x + (float(i) + jitter) * dt;
+        vec3 p = ro + t * rd;
+        // Far clouds thin out before the march ends at MAX_DISTANCE (no hard edge at the horizon).
+        float sigmaT = cloudExtinction(p, layer, true) * (1.0 - smoothstep(0.6, 1.0, t / MAX_DISTANCE));
+        if (sigmaT > 0.0) {
+#if EFFECT_SCATTERING
+            float h = (p.y - CLOUD_BOTTOM) / (CLOUD_TOP - CLOUD_BOTTOM);
+            float lightDepth = lightMarchOpticalDepth(p, sun, layer, LIGHT_STEPS, LIGHT_DISTANCE);
+            float sunPhase = multipleScatteringSun(lightDepth, cosTheta, float(PHASE_G), PHASE_G_BACK,
+                                                   SCATTER_OCTAVES);
+            // Powder darkens sun-facing rims, most when the sun is behind the viewer.
+            float powder = mix(powderTerm(lightDepth * 2.0), 1.0, 0.5 + 0.5 * cosTheta);
+            // Skylight: brighter near the tops, which see more of the sky; bases get less.
+            vec3 ambient = vec3(0.2, 0.27, 0.4) * mix(0.4, 1.0, h);
+            vec3 incoming = sunLight * sunPhase * powder + ambient;
+            incoming = mix(incoming, haze, 1.0 - exp(-t / HAZE_DISTANCE)); // aerial perspective
+            vec3 S = CLOUD_ALBEDO * sigmaT * incoming; // in-scattering per km
+#if ENERGY_CONSERVING
+            m.light += m.transmittance * integrateScatteringStep(S, sigmaT, dt);
+#else
+            m.light += m.transmittance * integrateScatteringNaive(S, sigmaT, dt);
+#endif
+#endif
+            m.transmittance *= beerLambert(sigmaT * dt);
+            m.opticalDepth += sigmaT * dt;
+        }
+        m.stepsTaken += 1.0;
+        if (i + 1 == CLOUD_STEPS / 3) m.tThird = m.transmittance;
+        if (i + 1 == (2 * CLOUD_STEPS) / 3) m.tTwoThirds = m.transmittance;
+        if (m.transmittance < MIN_TRANSMITTANCE) {
+            // Early exit: take the rest as opaque. This changes the result by less than
+            // MIN_TRANSMITTANCE times the background, and keeps the sun's disc (40 times brighter
+            // than the sky) from glowing through a cloud the march has stopped inside.
+            m.transmittance = 0.0;
+            break;
+        }
+    }
+    if (m.tThird < 0.0) m.tThird = m.transmittance;
+    if (m.tTwoThirds < 0.0) m.tTwoThirds = m.transmittance;
+    return m;
+}
+
+// Narkowicz 2015, "ACES Filmic Tone Mapping Curve", then the sRGB-ish display gamma.
+vec3 toDisplay(vec3 c) {
+    c *= 0.8;
+    c = clamp((c * (2.51 * c + 0.03)) / (c * (2.43 * c + 0.59) + 0.14), 0.0, 1.0);
+    return pow(c, vec3(1.0 / 2.2));
+}
+
+void mainImage(out vec4 fragColor, in vec2 fragCoord) {
+    // Camera: a pinhole at CAMERA_HEIGHT looking toward -z, pitched up, 60 degrees vertical FOV.
+    float pitch = radians(float(CAMERA_PITCH));
+    vec3 ro = vec3(0.0, CAMERA_HEIGHT, 0.0);
+    vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, ro, ro + vec3(0.0, sin(pitch), -cos(pitch)), 60.0);
+    vec3 sun = sunDirection();
+
+    vec3 background = skyColor(rd, sun);
+#if CLOUD_OUTPUT == 3
+    fragColor = vec4(toDisplay(background), 1.0);
+    return;
+#endif
+
+#if JITTER
+    float jitter = volumeJitter(fragCoord, JITTER_ANIMATE != 0 ? iFrame : 0);
+#else
+    float jitter = 0.5;
+#endif
+    CloudMarch m = marchClouds(ro, rd, sun, jitter);
+
+#if CLOUD_OUTPUT == 1
+    fragColor = vec4(m.tThird, m.tTwoThirds, m.transmittance, 1.0);
+#elif CLOUD_OUTPUT == 4
+    fragColor = vec4(background * m.transmittance + m.light, 1.0);
+#elif CLOUD_OUTPUT == 5
+    CloudLayer layer = sceneClouds();
+    fragColor = vec4(cloudExtinction(ro, layer, true), cloudExtinction(ro, layer, false), 0.0, 1.0);
+#elif CLOUD_OUTPUT == 2
+    fragColor = vec4(m.opticalDepth, m.transmittance, m.stepsTaken / float(CLOUD_STEPS), 1.0);
+#else
+    // What lies behind the clouds, dimmed by their transmittance, plus the light they scatter.
+    vec3 color = background * m.transmittance + m.light;
+    fragColor = vec4(toDisplay(color), 1.0);
+#endif
+}
