@@ -25,17 +25,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import ShaderError
+from .export_common import split_common
 from .glsl_cpp import Knob, Macro, Resolved, resolve_conditionals
-from .glsl_decls import BUILTIN_TYPES, KEYWORDS, Decl, reachable, split_declarations
+from .glsl_decls import Decl, reachable, split_declarations
 from .preprocess import Origin, Source, normalize_defines, preprocess_file
 from .shadertoy import FOOTER, PROLOGUE, Program
 
 LICENCE = "raymarch-thesis, MIT licence"
 IMAGE_OUTPUT_ID = "4dfGRr"  # the id Shadertoy gives the Image pass's output
-SITE_UNIFORMS = frozenset(
-    "iResolution iTime iTimeDelta iFrameRate iFrame iChannelTime iChannelResolution iMouse iDate "
-    "iSampleRate iChannel0 iChannel1 iChannel2 iChannel3".split()
-)
 _RULE = "-" * 96
 
 
@@ -225,18 +222,25 @@ class _Exporter:
 
     # -- writing ------------------------------------------------------------------------------
     def decl_lines(self, decl: Decl, out: _Lines) -> None:
-        start_line = self.line_of(decl.trivia_start if decl.trivia_start == 0 else decl.trivia_start + 1)
+        """Write `decl` with its leading comments, line by line with each line's origin."""
         code_line = self.line_of(decl.start)
-        for n in range(start_line, code_line):
+        line_start = self.line_starts[code_line]
+        # From the start of its line, unless another declaration ends on that line before it.
+        begin = line_start if not self.text[line_start : decl.start].strip() else decl.start
+        for n in range(self.line_of(decl.trivia_start), code_line + 1):
+            lo = max(self.line_starts[n], decl.trivia_start)
+            hi = min(self.line_starts[n] + len(self.resolved.lines[n]), begin)
+            segment = self.text[lo:hi] if lo < hi else ""
             origin = self.resolved.origins[n]
-            if origin in self.knob_comment_origins or self._in_header(origin):
+            partial = lo > self.line_starts[n] or n == code_line  # shares a line with code
+            if (partial and not segment.strip()) or origin in self.knob_comment_origins:
                 continue
-            out.add(self.resolved.lines[n], origin)
-        code = self.text[self.line_starts[code_line] : decl.end]
-        code = self.strip_null_macros(code)
-        for k, line in enumerate(code.split("\n")):
-            if line.strip() or not k:
-                out.add(line, self.resolved.origins[min(code_line + k, len(self.resolved.origins) - 1)])
+            if not self._in_header(origin):
+                out.add(segment, origin)
+        for k, line in enumerate(self.text[begin : decl.end].split("\n")):
+            kept = self.strip_null_macros(line)
+            if kept.strip() or not line.strip():  # a line that held only a removed call goes
+                out.add(kept, self.resolved.origins[code_line + k])
 
     def _in_header(self, origin: Origin) -> bool:
         return origin.line <= len(self.headers.get(origin.path, []))
@@ -289,7 +293,7 @@ class _Exporter:
 
 
 def _remove_calls(code: str, name: str) -> str:
-    """Remove every `name(...)` (balanced parentheses) and a `;` after it; then empty lines."""
+    """Remove every `name(...)` (balanced parentheses) and a `;` right after it."""
     out, pos = [], 0
     pattern = re.compile(rf"\b{re.escape(name)}\s*\(")
     while (m := pattern.search(code, pos)) is not None:
@@ -301,8 +305,7 @@ def _remove_calls(code: str, name: str) -> str:
         out.append(code[pos : m.start()])
         pos = j + (tail.end() if tail else 0)
     out.append(code[pos:])
-    lines = "".join(out).split("\n")
-    return "\n".join(line for line in lines if line.strip() or not line)
+    return "".join(out)
 
 
 def _file_headers(source: Source) -> dict[str, list[str]]:
@@ -335,78 +338,7 @@ def _title(header: list[str], fallback: str) -> str:
     return fallback
 
 
-def _prototype(decl: Decl) -> str | None:
-    """`float map(vec3 p);` for a function whose signature uses only built-in types; else None."""
-    sig = decl.signature
-    texts = [t.text for t in sig]
-    if "(" not in texts:
-        return None
-    name_index = texts.index("(") - 1
-    for i, tok in enumerate(sig):
-        if tok.kind != "ident" or i == name_index:
-            continue
-        nxt = texts[i + 1] if i + 1 < len(texts) else ""
-        is_param_name = i > texts.index("(") and nxt in (",", ")", "[")
-        if not (tok.text in BUILTIN_TYPES or tok.text in KEYWORDS or is_param_name):
-            return None
-    return _join_tokens(texts) + ";"
-
-
-def _join_tokens(texts: list[str]) -> str:
-    out = ""
-    for t in texts:
-        if out and (t[0].isalnum() or t[0] == "_") and (out[-1].isalnum() or out[-1] == "_"):
-            out += " "
-        elif out and out[-1] == ",":
-            out += " "
-        out += t
-    return out
-
-
-def _split_common(ex: _Exporter, kept: list[int]) -> tuple[list[int], list[str], set[str]]:
-    """Which kept declarations can go to the Common tab: library code whose every reference is
-    in Common too, or a scene function that a prototype in Common can announce (the site joins
-    Common and Image into one shader, so a prototype there is defined by the Image tab)."""
-    main = ex.source.main_path
-    by_name: dict[str, list[int]] = {}
-    for i in kept:
-        for name in ex.decls[i].defines:
-            by_name.setdefault(name, []).append(i)
-    prototypes: dict[str, list[str]] = {}
-    for name, indices in by_name.items():
-        decls = [ex.decls[i] for i in indices]
-        if all(d.kind == "function" and ex.file_of(d) == main for d in decls):
-            protos = [_prototype(d) for d in decls]
-            if all(protos):
-                prototypes[name] = protos
-    common = {
-        i for i in kept if ex.file_of(ex.decls[i]) not in (main, "<-D>") or ex.is_knob_decl(ex.decls[i])
-    }
-    changed = True
-    while changed:
-        changed = False
-        for i in sorted(common):
-            refs = ex.decls[i].references
-            ok = not (refs & SITE_UNIFORMS) and all(
-                ref in prototypes or all(j in common for j in by_name.get(ref, [])) for ref in refs
-            )
-            if not ok:
-                common.discard(i)
-                changed = True
-    used = {ref for i in common if not ex.is_knob_decl(ex.decls[i]) for ref in ex.decls[i].references}
-    # A knob is placed in Common only when Common code uses it (directly or through a macro).
-    knobs_in_common = set()
-    frontier = used
-    while frontier:
-        new = {n for n in frontier if n in ex.knob_names} - knobs_in_common
-        knobs_in_common |= new
-        frontier = {r for n in new for j in by_name.get(n, []) for r in ex.decls[j].references}
-    common = {i for i in common if not ex.is_knob_decl(ex.decls[i])}
-    needed = sorted({p for name in prototypes if name in used for p in prototypes[name]})
-    return sorted(common), needed, knobs_in_common
-
-
-def _preamble(out: _Lines, header: list[str], command: str, inlined: list[str]) -> None:
+def _preamble(out: _Lines, header: list[str], command: str, inlined: list[str], split: bool) -> None:
     """The chapter's header comment, then how this export was made and what it holds."""
     for line in header:
         out.add(line)
@@ -414,13 +346,17 @@ def _preamble(out: _Lines, header: list[str], command: str, inlined: list[str]) 
     out.add("// Exported for Shadertoy by the project's harness:")
     out.add(f"//   {command}")
     out.add("// The #if switches (VIEW, EFFECT_*, MARCHER, ...) are resolved for this view, and code")
-    if inlined:
-        out.add("// that it does not reach is left out. Paste into the Image tab as it is: it includes")
-        out.add(f"// nothing. Library code is inlined below under its file's header ({LICENCE}):")
-        for line in textwrap.wrap(", ".join(inlined), 92):
-            out.add("//   " + line)
-    else:
-        out.add("// that it does not reach is left out. Paste into the Image tab (and the Common tab).")
+    if split:
+        out.add("// that it does not reach is left out. Paste this into the Image tab and the Common")
+        out.add("// pass into a Common tab.")
+        return
+    out.add("// that it does not reach is left out. Paste into the Image tab as it is: it includes")
+    if not inlined:
+        out.add("// nothing.")
+        return
+    out.add(f"// nothing. Library code is inlined below under its file's header ({LICENCE}):")
+    for line in textwrap.wrap(", ".join(inlined), 92):
+        out.add("//   " + line)
 
 
 def export_source(source: Source, defines: dict[str, str], split: bool = False) -> Export:
@@ -441,11 +377,13 @@ def export_source(source: Source, defines: dict[str, str], split: bool = False) 
     prototypes: list[str] = []
     common_knobs: set[str] = set()
     if split:
-        common_idx, prototypes, common_knobs = _split_common(ex, kept)
+        files_of = [ex.file_of(d) for d in ex.decls]
+        parts = split_common(ex.decls, kept, files_of, main, ex.knob_names)
+        common_idx, prototypes, common_knobs = parts.common, parts.prototypes, parts.knobs
     image_idx = [i for i in body if i not in set(common_idx)]
 
     image = _Lines()
-    _preamble(image, header, export_command(main, defines, split), [] if split else files[1:])
+    _preamble(image, header, export_command(main, defines, split), files[1:], split)
     all_knobs = ex.knob_values(knob_names)
     ex.write_knobs([k for k in all_knobs if k.name not in common_knobs], image, main)
     ex.write_body(image_idx, image, {main}, main)

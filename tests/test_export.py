@@ -133,6 +133,19 @@ def test_dead_code_is_removed_and_reached_code_kept(tmp_path):
     assert "sdBox" in view1 and "sdSphere" not in view1  # the #if VIEW switch is resolved
 
 
+def test_declarations_sharing_a_line_are_kept_or_dropped_alone(tmp_path):
+    path = tmp_path / "line.glsl"
+    path.write_text(
+        "const float A = 1.0; const float B = 2.0; /* for B */ const float C = 3.0;\n"
+        "float f() { return A; } float g() { return B; }\n"
+        "void mainImage(out vec4 c, in vec2 p) { c = vec4(g(), C, 0.0, 1.0); }\n"
+    )
+    text = export_shader(path).image
+    assert defined_names(text) == {"B", "C", "g", "mainImage"}
+    assert text.count("const float B = 2.0;") == 1 and "/* for B */" not in text.split("const float C")[1]
+    assert glslang.validate(export_shader(path).fragment()) == []
+
+
 def test_overloads_and_prototypes_are_kept_together(tmp_path):
     text = fixture_export(tmp_path, {"VIEW": "1"}).image
     # sdBox has three overloads (vec2 in sdf2d, vec3 and vec4 in sdf3d): all are kept.
