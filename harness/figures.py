@@ -9,7 +9,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from .image import write_image
+from .image import publish, write_image
 from .manifest import Figure, load_manifest
 from .session import Session
 
@@ -63,5 +63,5 @@ def write_index(out_dir: Path, figures: list[Figure]) -> Path:
     fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=".index.", suffix=".html")
     with os.fdopen(fd, "w", encoding="utf-8") as fh:
         fh.write(page)
-    os.replace(tmp, path)
+    publish(tmp, path)
     return path

@@ -19,6 +19,15 @@ from .errors import HarnessError, UsageError
 FORMATS = {".png": "uint8", ".exr": "float"}
 
 
+def publish(tmp: str, path: Path) -> None:
+    """Give a finished temporary file the permissions a new file would get, then rename it over
+    `path` (mkstemp creates files readable by their owner only)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
+    os.replace(tmp, path)
+
+
 def to_display(image: np.ndarray) -> np.ndarray:
     """Float RGBA to the 8-bit values a WebGL canvas shows: clamp to [0,1], round to nearest."""
     rgba = np.nan_to_num(np.asarray(image, dtype=np.float32), nan=0.0, posinf=1.0, neginf=0.0)
@@ -50,7 +59,7 @@ def write_image(path: str | Path, image: np.ndarray) -> Path:
             spec.attribute("compression", "zip")
         if not out.open(tmp, spec) or not out.write_image(data) or not out.close():
             raise HarnessError(f"{path}: write failed: {out.geterror()}")
-        os.replace(tmp, path)
+        publish(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)

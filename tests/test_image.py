@@ -67,3 +67,13 @@ def test_an_interrupted_write_keeps_the_old_file_and_leaves_no_temp(tmp_path, mo
 def test_reading_a_missing_image_is_clear(tmp_path):
     with pytest.raises(HarnessError, match="no such image"):
         read_image(tmp_path / "nope.png")
+
+
+def test_written_files_get_normal_permissions(tmp_path):
+    import os
+    import stat
+
+    path = write_image(tmp_path / "p.png", np.zeros((2, 2, 4), np.float32))
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask
