@@ -31,7 +31,10 @@ def collection_views() -> list[tuple[str, dict[str, str], float]]:
 
 VIEWS = collection_views()
 VIEW_IDS = [
-    f"{s.split('/')[-1][:2]}-" + ("-".join(f"{k}{v}" for k, v in d.items()) or "default") for s, d, _ in VIEWS
+    f"{s.split('/')[-1][:2]}-"
+    + ("-".join(f"{k}{v}" for k, v in d.items()) or "default")
+    + (f"-t{t:g}" if t else "")
+    for s, d, t in VIEWS
 ]
 
 
