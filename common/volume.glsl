@@ -2,9 +2,10 @@
 //
 // Provides
 //   - a cloud layer's density field: an inverted SDF (thesis 4.1: positive inside, growing with
-//     depth) of a heap-shaped layer, displaced by gradient-noise FBM, shaped by a height gradient
-//     and eroded by Worley FBM with remap(), after Schneider & Vos 2015, "The Real-time Volumetric
-//     Cloudscapes of Horizon Zero Dawn" (SIGGRAPH Advances in Real-Time Rendering);
+//     depth) of a field of cumulus domes (one per cell of a jittered grid, as many cells holding
+//     one as the coverage says), displaced by gradient-noise and Worley FBM, shaped by a height
+//     gradient and eroded by Worley FBM with remap(), after Schneider & Vos 2015, "The Real-time
+//     Volumetric Cloudscapes of Horizon Zero Dawn" (SIGGRAPH Advances in Real-Time Rendering);
 //   - the ray's interval inside the layer's slab, Beer-Lambert transmittance, a jittered start;
 //   - under EFFECT_SCATTERING: the Henyey-Greenstein phase function and a dual-lobe mix, Schneider's
 //     powder term, a light march toward the sun, the multiple-scattering octaves of Wrenninge 2013
@@ -125,7 +126,9 @@ float cloudExtinction(vec3 p, CloudLayer layer, bool detail) {
     vec3 q = p + layer.wind;
     float sd = cloudBaseSdf(q, layer);
     float reach = CLOUD_LUMP_AMPLITUDE + 0.5 * CLOUD_BILLOW_AMPLITUDE;
-    if (sd > reach) return 0.0; // beyond what the displacement can pull in: empty
+    // Beyond what the displacement can pull in: empty (|lumps| < 1 and billows in [0, 1], as
+    // tests/test_clouds.py::test_noise_ranges checks), which skips the 3D noise for most samples.
+    if (sd > reach) return 0.0;
 
     // Displacement (thesis 3.3.4) of the SDF: gradient-noise FBM makes the domes irregular, and
     // Worley FBM (bright cell centres) raises round billows, the cauliflower look of cumulus.

@@ -64,7 +64,8 @@
 // 2 = optical depth, final transmittance, steps taken / CLOUD_STEPS;
 // 3 = the background alone (sky, sun, ground; no clouds), tone mapped as the picture;
 // 4 = the picture's linear radiance, before tone mapping;
-// 5 = the extinction sigma_t (1/km) at the eye, with and without the erosion detail (r, g).
+// 5 = the extinction sigma_t (1/km) at the eye, with and without the erosion detail (r, g);
+// 6 = the cost, counted: view-ray density samples and light-march samples of this pixel (r, g).
 #ifndef CLOUD_OUTPUT
 #define CLOUD_OUTPUT 0
 #endif
@@ -82,7 +83,7 @@
 
 
 // ---- Scene constants ---------------------------------------------------------------------------
-const float PI = 3.14159265358979;
+const float SKY_PI = 3.14159265358979;
 const float CLOUD_BOTTOM = 1.0;      // km
 const float CLOUD_TOP = 3.0;         // km
 const float CLOUD_TILE = 96.0;       // km: every noise repeats after this in x and z
@@ -118,7 +119,7 @@ vec3 skyColor(vec3 rd, vec3 sun) {
     vec3 sky = mix(horizon, zenith, pow(up, 0.45));
     // Mie glow: a forward lobe g = 0.76 around the sun, weaker toward the zenith.
     float glowG = 0.76, glowDen = 1.0 + glowG * glowG - 2.0 * glowG * mu;
-    float glow = (1.0 - glowG * glowG) / (4.0 * PI * glowDen * sqrt(glowDen));
+    float glow = (1.0 - glowG * glowG) / (4.0 * SKY_PI * glowDen * sqrt(glowDen));
     sky += sunLight * glow * 0.35 * (1.0 - 0.6 * up);
     sky *= mix(vec3(1.0), sunLight, 0.35); // a low sun warms the whole sky a little
     if (rd.y < 0.0) {
@@ -135,7 +136,8 @@ CloudLayer sceneClouds() {
     // The wind offset is wrapped to the tile, where every noise repeats, per axis: exact drift
     // at any iTime (common/time.glsl keeps the wrap itself precise up to iTime = 2^24 s).
     float speed = float(WIND_SPEED);
-    vec3 wind = vec3(timeOffset(iTime, speed, CLOUD_TILE), 0.0, timeOffset(iTime, 0.3 * speed, CLOUD_TILE));
+    vec3 wind = vec3(timeOffset(iTime, speed, CLOUD_TILE), 0.0,
+                     timeOffset(iTime, 0.3 * speed, CLOUD_TILE));
     return CloudLayer(CLOUD_BOTTOM, CLOUD_TOP, float(CLOUD_COVERAGE), 12.0 * float(CLOUD_DENSITY), 0.7,
                       wind, CLOUD_TILE);
 }
@@ -146,11 +148,15 @@ struct CloudMarch {
     float opticalDepth;
     float tThird, tTwoThirds; // transmittance after 1/3 and 2/3 of the steps
     float stepsTaken;
+    float lightTaps;     // density samples the light march took (the cost beside stepsTaken)
 };
 
-// Algorithm 4, made right: fixed steps through the slab, accumulating light and transmittance.
+// Algorithm 4, made right: MarchDistance is t, which advances by the fixed step dt each iteration;
+// the ray starts where it enters the slab and the loop ends where it leaves (MAX_MARCH_DISTANCE),
+// or early once almost nothing behind can be seen; instead of testing for a hit it accumulates
+// optical depth, transmittance and the light scattered toward the eye.
 CloudMarch marchClouds(vec3 ro, vec3 rd, vec3 sun, float jitter) {
-    CloudMarch m = CloudMarch(vec3(0.0), 1.0, 0.0, -1.0, -1.0, 0.0);
+    CloudMarch m = CloudMarch(vec3(0.0), 1.0, 0.0, -1.0, -1.0, 0.0, 0.0);
     CloudLayer layer = sceneClouds();
     vec2 span = raySlabInterval(ro, rd, CLOUD_BOTTOM, CLOUD_TOP, MAX_DISTANCE);
     if (span.x >= span.y) {
@@ -173,9 +179,11 @@ CloudMarch marchClouds(vec3 ro, vec3 rd, vec3 sun, float jitter) {
 #if EFFECT_SCATTERING
             float h = (p.y - CLOUD_BOTTOM) / (CLOUD_TOP - CLOUD_BOTTOM);
             float lightDepth = lightMarchOpticalDepth(p, sun, layer, LIGHT_STEPS, LIGHT_DISTANCE);
+            m.lightTaps += float(LIGHT_STEPS);
             float sunPhase = multipleScatteringSun(lightDepth, cosTheta, float(PHASE_G), PHASE_G_BACK,
                                                    SCATTER_OCTAVES);
-            // Powder darkens sun-facing rims, most when the sun is behind the viewer.
+            // Powder (1 - exp(-4 x light depth)) darkens sun-facing rims, fully when the sun is
+            // behind the viewer and not at all looking into it, where forward scattering rules.
             float powder = mix(powderTerm(lightDepth * 2.0), 1.0, 0.5 + 0.5 * cosTheta);
             // Skylight: brighter near the tops, which see more of the sky; bases get less.
             vec3 ambient = vec3(0.2, 0.27, 0.4) * mix(0.4, 1.0, h);
@@ -218,7 +226,8 @@ void mainImage(out vec4 fragColor, in vec2 fragCoord) {
     // Camera: a pinhole at CAMERA_HEIGHT looking toward -z, pitched up, 60 degrees vertical FOV.
     float pitch = radians(float(CAMERA_PITCH));
     vec3 ro = vec3(0.0, CAMERA_HEIGHT, 0.0);
-    vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, ro, ro + vec3(0.0, sin(pitch), -cos(pitch)), 60.0);
+    vec3 target = ro + vec3(0.0, sin(pitch), -cos(pitch));
+    vec3 rd = lookAtRayDirection(fragCoord, iResolution.xy, ro, target, 60.0); // common/camera.glsl
     vec3 sun = sunDirection();
 
     vec3 background = skyColor(rd, sun);
@@ -236,13 +245,15 @@ void mainImage(out vec4 fragColor, in vec2 fragCoord) {
 
 #if CLOUD_OUTPUT == 1
     fragColor = vec4(m.tThird, m.tTwoThirds, m.transmittance, 1.0);
+#elif CLOUD_OUTPUT == 2
+    fragColor = vec4(m.opticalDepth, m.transmittance, m.stepsTaken / float(CLOUD_STEPS), 1.0);
 #elif CLOUD_OUTPUT == 4
     fragColor = vec4(background * m.transmittance + m.light, 1.0);
 #elif CLOUD_OUTPUT == 5
     CloudLayer layer = sceneClouds();
     fragColor = vec4(cloudExtinction(ro, layer, true), cloudExtinction(ro, layer, false), 0.0, 1.0);
-#elif CLOUD_OUTPUT == 2
-    fragColor = vec4(m.opticalDepth, m.transmittance, m.stepsTaken / float(CLOUD_STEPS), 1.0);
+#elif CLOUD_OUTPUT == 6
+    fragColor = vec4(m.stepsTaken, m.lightTaps, 0.0, 1.0);
 #else
     // What lies behind the clouds, dimmed by their transmittance, plus the light they scatter.
     vec3 color = background * m.transmittance + m.light;

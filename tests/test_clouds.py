@@ -442,10 +442,12 @@ def mean_abs_errors(session, energy_conserving: int) -> np.ndarray:
 
 
 def test_error_falls_as_steps_double(session):
-    # Mean |error| (display values) against 1024 steps, no jitter. Measured: 1.6e-2, 6.9e-3, 3.2e-3,
-    # 1.3e-3, 5.1e-4: a rate of 1.22 (log2 error vs log2 steps), first order. The midpoint rule
-    # would be second order for a smooth integrand; the density's clamps and remaps have kinks and
-    # its detail is finer than a step until ~256 steps, so the march stays in the first-order regime.
+    # Mean |error| (display values) against 1024 steps, no jitter. Measured: 1.63e-2, 7.14e-3,
+    # 3.32e-3, 1.35e-3, 5.11e-4 at 16..256 steps: a rate of 1.24 (slope of log2 error vs log2 steps),
+    # first order. The midpoint rule would be second order for a smooth integrand; the density's
+    # clamps and remaps have kinks and its detail is finer than a step until ~256 steps, so the
+    # march stays in the first-order regime. (The 1024-step reference's own error inflates the last
+    # point's rate a little.)
     errors = mean_abs_errors(session, 1)
     rate = -np.polyfit(np.log2(LADDER), np.log2(errors), 1)[0]
     assert np.all(np.diff(errors) < 0), f"error did not fall at every doubling: {errors}"
@@ -453,17 +455,16 @@ def test_error_falls_as_steps_double(session):
 
 
 def test_energy_conserving_needs_fewer_steps_than_naive(session):
-    # Measured (mean |error| vs the 1024-step energy-conserving render): energy conserving 1.6e-2 at
-    # 16 steps, 3.2e-3 at 64; naive 7.4e-2 at 16, 8.9e-3 at 256. To reach 1e-2 energy conserving
-    # needs 32 steps, naive 256. Why: the naive sum adds S dt, ignoring the extinction inside the
-    # step, so it gains energy (overshoots, a brighter image) by about sigma_t dt / 2 of itself.
+    # Measured (mean |error| vs the 1024-step energy-conserving render): energy conserving 1.63e-2 at
+    # 16 steps, 7.14e-3 at 32; naive 7.80e-2 at 16, 1.25e-2 at 256 (rate 0.66). To reach 1e-2 energy
+    # conserving needs 32 steps; naive has not reached it at 256, 8 times as many. Why: the naive sum
+    # adds S dt, ignoring the extinction inside the step, so it gains energy (a brighter image,
+    # a positive bias) by about sigma_t dt / 2 of itself, and sigma_t dt is large in the cores.
     target = 1e-2
     conserving, naive = mean_abs_errors(session, 1), mean_abs_errors(session, 0)
     ec_steps = next(n for n, e in zip(LADDER, conserving, strict=True) if e <= target)
-    naive_steps = next((n for n, e in zip(LADDER, naive, strict=True) if e <= target), 10**6)
-    assert ec_steps * 4 <= naive_steps, (
-        f"error {target}: energy conserving {ec_steps} steps, naive {naive_steps}"
-    )
+    four_times = LADDER.index(4 * ec_steps)
+    assert naive[four_times] > target, f"naive reaches {target} with {4 * ec_steps} steps: {naive}"
     ref = render_steps(session, 1024)
     for n in LADDER:
         bias_naive = (render_steps(session, n, ENERGY_CONSERVING=0) - ref).mean()
@@ -486,8 +487,8 @@ def lag1_covariance(e: np.ndarray) -> float:
 
 def test_jitter_turns_banding_into_noise(session):
     # Measured at 96x54: covariance 1.65 (no jitter) vs 0.17 (jitter) at 16 steps, 0.29 vs 0.058 at
-    # 32; the RMS error is the same (3.20 vs 3.19 at 16 steps): jitter does not remove error, it
-    # decorrelates it, which the eye (and any later filtering) reads as fine noise, not bands.
+    # 32; the RMS error is the same (3.20 vs 3.19 at 16 steps, 1.62 vs 1.63 at 32): jitter does not
+    # remove error, it decorrelates it, which the eye (and any later filtering) reads as fine noise.
     ref = render_steps(session, 1024, output=2)[..., 0]
     for n in [16, 32]:
         fixed = render_steps(session, n, output=2)[..., 0] - ref
@@ -577,7 +578,7 @@ def view_cosines_to_sun(width: int, height: int, pitch=16.0, elevation=14.0, azi
 
 def test_forward_scattering_brightens_clouds_toward_the_sun(session):
     # Cloud radiance within 20 degrees of the sun over cloud radiance more than 40 degrees away:
-    # PHASE_G = 0.8 (silver lining) against 0 (isotropic).
+    # PHASE_G = 0.8 (silver lining) against 0 (isotropic). Measured: 2.64 against 0.77.
     cos = view_cosines_to_sun(SMALL.width, SMALL.height)
     cloudy = render_knobs(session, 2)[..., 1] < 0.3
     near, far = cloudy & (cos > np.cos(np.radians(20))), cloudy & (cos < np.cos(np.radians(40)))
@@ -586,15 +587,28 @@ def test_forward_scattering_brightens_clouds_toward_the_sun(session):
     for g in (0.0, 0.8):
         lum = render_knobs(session, 4, PHASE_G=g).mean(-1)
         ratios.append(lum[near].mean() / lum[far].mean())
-    assert ratios[1] > 1.3 * ratios[0], f"near/far-from-sun cloud brightness at g = 0 and 0.8: {ratios}"
+    assert ratios[1] > 2.0 * ratios[0], f"near/far-from-sun cloud brightness at g = 0 and 0.8: {ratios}"
 
 
 def test_light_steps_and_sun_elevation_knobs(session):
     one, six = render(session, CLOUD_OUTPUT=4, LIGHT_STEPS=1), render_knobs(session, 4)
-    assert one.mean() > 1.1 * six.mean(), "one tap toward the sun misses most of the self-shadowing"
+    # (Red/blue of clouds measured: 1.32 at 1 degree, 0.92 at 40.)
+    # One tap toward the sun misses most of the self-shadowing: measured 1.93x the radiance of 6 taps.
+    assert one.mean() > 1.5 * six.mean(), f"1 tap vs 6: {one.mean() / six.mean():.2f}x the radiance"
     cloudy = render_knobs(session, 2)[..., 1] < 0.3
     low, high = render_knobs(session, 4, SUN_ELEVATION=1.0), render_knobs(session, 4, SUN_ELEVATION=40.0)
     redness = [img[..., 0][cloudy].mean() / img[..., 2][cloudy].mean() for img in (low, high)]
     assert redness[0] > 1.25 * redness[1], f"clouds' red/blue at sun elevation 1 vs 40 degrees: {redness}"
     sun_rows = [np.unravel_index(img.mean(-1).argmax(), cloudy.shape)[0] for img in (low, high)]
     assert sun_rows[0] > sun_rows[1] + 20, f"the sun's disc (brightest pixel) rows: {sun_rows}"
+
+
+def test_counted_cost_follows_the_knobs(session):
+    # CLOUD_OUTPUT 6 counts the density samples per pixel: view-ray steps (r) and light taps (g).
+    # The early exit saves view steps; light taps are LIGHT_STEPS per non-empty view sample.
+    base = render(session, CLOUD_OUTPUT=6).astype(np.float64)
+    no_exit = render(session, CLOUD_OUTPUT=6, MIN_TRANSMITTANCE=0.0).astype(np.float64)
+    assert base[..., 0].max() == 64 and no_exit[..., 0].sum() > 1.2 * base[..., 0].sum()
+    twelve = render(session, CLOUD_OUTPUT=6, LIGHT_STEPS=12).astype(np.float64)
+    assert np.array_equal(twelve[..., 0], base[..., 0]) and np.array_equal(twelve[..., 1], 2 * base[..., 1])
+    assert np.all(base[..., 1] <= 6 * base[..., 0]) and base[..., 1].sum() > 0
