@@ -8,7 +8,7 @@
 //     Volumetric Cloudscapes of Horizon Zero Dawn" (SIGGRAPH Advances in Real-Time Rendering);
 //   - the ray's interval inside the layer's slab, Beer-Lambert transmittance, a jittered start;
 //   - under EFFECT_SCATTERING: the Henyey-Greenstein phase function and a dual-lobe mix, Schneider's
-//     powder term, a light march toward the sun, the multiple-scattering octaves of Wrenninge 2013
+//     powder term, an ambient skylight term, a light march toward the sun, the multiple-scattering octaves of Wrenninge 2013
 //     ("Oz: The Great and Volumetric", as used by Hillaire 2016), and the integration of
 //     in-scattering over a step: Hillaire's energy-conserving form and the naive sum beside it
 //     (Hillaire 2016, "Physically Based Sky, Atmosphere and Cloud Rendering in Frostbite").
@@ -196,6 +196,11 @@ float phaseDualLobe(float cosTheta, float gForward, float gBackward, float w) {
 // Schneider & Vos 2015, the "powder" term: in-scattering builds up with depth, so the sun-facing
 // rims of a cloud (small optical depth toward the light) look darker than Beer-Lambert alone says.
 float powderTerm(float opticalDepth) { return 1.0 - exp(-2.0 * opticalDepth); }
+
+// Ambient light from the sky, scattered in as if isotropic: `sky` at the top of the layer, fading
+// to `bottomFraction` of it at the base, which sees less of the sky through the cloud above it (the
+// height-graded ambient term of Schneider & Vos 2015 and Hillaire 2016). h: height fraction.
+vec3 ambientSkyLight(vec3 sky, float bottomFraction, float h) { return sky * mix(bottomFraction, 1.0, h); }
 
 // Optical depth toward the sun: `steps` taps spaced evenly over `distance` km (tap j at (j + 0.5)
 // of its sub-interval), on the cheap density field.

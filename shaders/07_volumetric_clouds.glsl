@@ -185,8 +185,8 @@ CloudMarch marchClouds(vec3 ro, vec3 rd, vec3 sun, float jitter) {
             // Powder (1 - exp(-4 x light depth)) darkens sun-facing rims, fully when the sun is
             // behind the viewer and not at all looking into it, where forward scattering rules.
             float powder = mix(powderTerm(lightDepth * 2.0), 1.0, 0.5 + 0.5 * cosTheta);
-            // Skylight: brighter near the tops, which see more of the sky; bases get less.
-            vec3 ambient = vec3(0.2, 0.27, 0.4) * mix(0.4, 1.0, h);
+            // Skylight: brighter near the tops, which see more of the sky; bases get 40% of it.
+            vec3 ambient = ambientSkyLight(vec3(0.2, 0.27, 0.4), 0.4, h);
             vec3 incoming = sunLight * sunPhase * powder + ambient;
             incoming = mix(incoming, haze, 1.0 - exp(-t / HAZE_DISTANCE)); // aerial perspective
             vec3 S = CLOUD_ALBEDO * sigmaT * incoming; // in-scattering per km
