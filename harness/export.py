@@ -46,6 +46,7 @@ class KnobValue:
     origin: Origin
     comment: list[str] = field(default_factory=list)
     fixed: bool = False  # a switch the export resolved (VIEW): other values' code is not included
+    trailing: str = ""  # the comment that stood on the knob's `#define` line
 
     @property
     def numeric(self) -> bool:
@@ -64,6 +65,8 @@ class KnobValue:
         define = f"#define {head} {self.value}".rstrip()
         if self.fixed:
             return [f"{define}   // fixed: this export holds only the code of {self.name} {self.value}"]
+        if self.trailing:
+            define = f"{define.ljust(31)} {self.trailing}"
         return [f"#ifndef {self.name}", define, "#endif"]
 
 
@@ -217,7 +220,10 @@ class _Exporter:
                 macro: Macro = self.resolved.macros[name]
                 fixed = name in self.resolved.switches
                 comment = [] if fixed else knob.comment
-                out.append(KnobValue(name, macro.body, macro.params, knob.origin, comment, fixed))
+                header = self.headers.get(knob.origin.path, [])
+                comment = [c for c in comment if c not in header]  # shown once, in the preamble
+                trailing = "" if fixed else knob.trailing
+                out.append(KnobValue(name, macro.body, macro.params, knob.origin, comment, fixed, trailing))
         return out
 
     # -- writing ------------------------------------------------------------------------------

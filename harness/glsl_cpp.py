@@ -50,6 +50,7 @@ class Knob:
     origin: Origin  # the `#define` line
     comment: list[str] = field(default_factory=list)  # comment lines just above the `#ifndef`
     comment_origins: list[Origin] = field(default_factory=list)
+    trailing: str = ""  # the `// ...` comment on the `#define` line itself, if any
 
 
 @dataclass
@@ -311,7 +312,9 @@ class _Resolver:
             comment.insert(0, logical[c][1].strip())
             comment_origins.insert(0, self.source.line_map[logical[c][0][0]])
             c -= 1
-        return Knob(name, macro.body, origin, comment, comment_origins)
+        define_text = found[0][1]
+        trailing = define_text[define_text.index("//") :].strip() if "//" in define_text else ""
+        return Knob(name, macro.body, origin, comment, comment_origins, trailing)
 
     def run(self) -> Resolved:
         logical = self.logical_lines()

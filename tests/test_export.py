@@ -297,3 +297,9 @@ def test_export_check_reports_the_original_line(tmp_path):
     path.write_text("void mainImage(out vec4 c, in vec2 f) {\n    c = vec4(1);\n    c.x = 1;\n}\n")
     with pytest.raises(ShaderError, match=r"bad\.glsl:3"):  # int assigned to float: ES refuses it
         check_export(export_shader(path))
+
+
+def test_knob_comments_survive_the_export():
+    text = export_shader(REPO_ROOT / "shaders" / "07_volumetric_clouds.glsl", {}).image
+    assert "#define CLOUD_STEPS 64          // view-ray steps through the cloud slab" in text
+    assert text.count("// ---- Knobs ---") == 1
