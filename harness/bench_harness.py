@@ -21,7 +21,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from .preprocess import REPO_ROOT, preprocess_file
+from .preprocess import REPO_ROOT
 from .render import FrameSettings
 from .session import Session, load_program
 
@@ -41,7 +41,7 @@ class HarnessTiming:
     call_ms: float  # median warm Session.render(): uniforms, draw, readback, transfer from the worker
     end_to_end_ms: float  # median `raymarch render` wall time
     harness_share: float  # (end_to_end - draw) / end_to_end
-    wgpu_snapshot_ms: float | None  # median wgpu-shadertoy snapshot, warm; None when not installed
+    wgpu_snapshot_ms: float | None  # median wgpu-shadertoy snapshot, warm; None: not installed or failed
 
 
 def _median_ms(values: list[float]) -> float:
@@ -80,8 +80,12 @@ def time_wgpu(shader: str, size: tuple[int, int], repeats: int) -> float | None:
     """Median wgpu-shadertoy snapshot time in ms, in its own process; None if it is not installed."""
     if importlib.util.find_spec("wgpu_shadertoy") is None:
         return None
+    # The peer gets the export (what a user pastes into Shadertoy): naga's GLSL front end rejects
+    # some of what the raw preprocessed text holds (non-ASCII comments, `#error` branches).
+    from .export import export_shader
+
     with tempfile.NamedTemporaryFile("w", suffix=".glsl", delete=False, encoding="utf-8") as fh:
-        fh.write(preprocess_file(REPO_ROOT / shader).text)
+        fh.write(export_shader(REPO_ROOT / shader).image)
     try:
         env = dict(os.environ, WGPU_FORCE_OFFSCREEN="1")
         r = subprocess.run(
@@ -140,7 +144,7 @@ def format_table(rows: list[HarnessTiming], machine: str) -> str:
         "|---|---|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
-        peer = f"{r.wgpu_snapshot_ms:.1f}" if r.wgpu_snapshot_ms is not None else "not installed"
+        peer = f"{r.wgpu_snapshot_ms:.1f}" if r.wgpu_snapshot_ms is not None else "n/a (see stderr)"
         lines.append(
             f"| {Path(r.shader).name} | {r.size} | {r.draw_ms:.1f} | {r.call_ms:.1f} | "
             f"{r.end_to_end_ms:.0f} | "
