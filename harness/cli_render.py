@@ -38,9 +38,8 @@ def render_command(args, settings: FrameSettings) -> int:
         outputs = sequence_paths(args.output, args.frames)
     program = load_program(args.shader, args.defines, args.include_dirs)
     with Session(timeout=args.timeout) as session:
-        frames = range(len(outputs))
-        if len(outputs) > 1:
-            frames = tqdm(frames, desc="frames", unit="frame")
+        # A bar on a terminal (tqdm hides itself otherwise), also for one slow frame.
+        frames = tqdm(range(len(outputs)), desc="render", unit="frame", disable=None, leave=len(outputs) > 1)
         for i in frames:
             result = session.render(program, settings.at_frame(i, args.fps) if len(outputs) > 1 else settings)
             write_image(outputs[i], result.image)
