@@ -4,7 +4,7 @@ PY      := .venv/bin/python
 STAMP   := .venv/.installed
 SYSDEPS := .venv/.sysdeps
 
-.PHONY: figures test lint format goldens bench-harness clean
+.PHONY: figures test lint format goldens bench-harness bench clean
 
 figures: $(STAMP)
 	.venv/bin/raymarch figures -o out/figures
@@ -26,6 +26,12 @@ goldens: $(STAMP)
 bench-harness: $(STAMP)
 	$(PY) -m pip install -q -e '.[peer]'
 	.venv/bin/raymarch bench-harness
+
+# Accuracy against cost of every marcher and the clouds: out/bench/ (results, plots, report.md),
+# docs/img/bench-*.png and the generated block of docs/bench.md. FLIP where flip-evaluator installs.
+bench: $(STAMP)
+	$(PY) -m pip install -q flip-evaluator || echo "flip-evaluator did not install: FLIP is skipped"
+	.venv/bin/raymarch bench --docs
 
 $(SYSDEPS): scripts/install-system-deps.sh
 	./scripts/install-system-deps.sh

@@ -154,6 +154,13 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--repeats", type=int, default=7)
     b.add_argument("--size", nargs=2, type=int, default=[640, 360], metavar=("W", "H"))
     b.add_argument("-o", "--output", type=Path, default=Path("out/bench-harness"), metavar="DIR")
+
+    m = sub.add_parser("bench", help="accuracy against cost for every marcher and the clouds (report, plots)")
+    m.add_argument("--quick", action="store_true", help="fewer settings at smaller sizes (a few minutes)")
+    m.add_argument("-o", "--output", type=Path, default=Path("out/bench"), metavar="DIR")
+    m.add_argument("--scene", action="append", default=[], metavar="NAME", help="one scene (repeatable)")
+    m.add_argument("--repeats", type=int, default=6, metavar="N", help="draws per timing, 1st a warm-up")
+    m.add_argument("--docs", action="store_true", help="also update docs/bench.md and docs/img/bench-*.png")
     return parser
 
 
@@ -238,6 +245,16 @@ def _cmd_bench_harness(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from .bench import run_bench
+
+    if args.repeats < 2:
+        raise UsageError(f"--repeats {args.repeats}: must be 2 or more (the first draw is a warm-up)")
+    bench = run_bench(args.output, quick=args.quick, scenes=args.scene, repeats=args.repeats, docs=args.docs)
+    print(f"{len(bench.results)} settings in {bench.seconds:.0f} s: {args.output}/report.md")
+    return 0
+
+
 COMMANDS = {
     "render": _cmd_render,
     "info": _cmd_info,
@@ -247,6 +264,7 @@ COMMANDS = {
     "effects": _cmd_effects,
     "gallery": _cmd_gallery,
     "bench-harness": _cmd_bench_harness,
+    "bench": _cmd_bench,
 }
 
 
