@@ -30,7 +30,7 @@ bench-harness: $(STAMP)
 # Accuracy against cost of every marcher and the clouds: out/bench/ (results, plots, report.md),
 # docs/img/bench-*.png and the generated block of docs/bench.md. FLIP where flip-evaluator installs.
 bench: $(STAMP)
-	$(PY) -m pip install -q flip-evaluator || echo "flip-evaluator did not install: FLIP is skipped"
+	$(PY) -m pip install -q -e '.[bench]' || echo "flip-evaluator did not install: FLIP is skipped"
 	.venv/bin/raymarch bench --docs
 
 $(SYSDEPS): scripts/install-system-deps.sh

@@ -10,6 +10,7 @@ from __future__ import annotations
 import datetime as _dt
 import hashlib
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -18,6 +19,9 @@ from .errors import RenderError, ShaderError, UsageError
 from .shadertoy import VERTEX_SHADER, Program
 
 SAMPLE_RATE = 44100.0
+# Compiled programs kept per context. llvmpipe's JIT code is large (a full benchmark sweep of
+# hundreds of variants grew the worker to ~1 GB unbounded); the least recently used goes first.
+PROGRAM_CACHE_SIZE = 48
 
 
 @dataclass(frozen=True)
@@ -83,7 +87,7 @@ class Renderer:
                 f"cannot create an EGL OpenGL context ({exc}). Install Mesa's EGL drivers: "
                 "run scripts/install-system-deps.sh (libegl1 libgl1-mesa-dri libegl-mesa0)"
             ) from exc
-        self._programs: dict[str, object] = {}
+        self._programs: OrderedDict[str, tuple] = OrderedDict()
         self._vbo = self.ctx.buffer(np.array([-1, -1, 3, -1, -1, 3], dtype="f4").tobytes())
         self._black = self.ctx.texture((1, 1), 4, bytes(4))
         self._fbo = None
@@ -122,6 +126,7 @@ class Renderer:
         key = hashlib.sha256(program.fragment.encode()).hexdigest()
         cached = self._programs.get(key)
         if cached is not None:
+            self._programs.move_to_end(key)
             return cached
         try:
             prog = self.ctx.program(vertex_shader=VERTEX_SHADER, fragment_shader=program.fragment)
@@ -129,6 +134,10 @@ class Renderer:
             raise ShaderError(program.rewrite_log(str(exc))) from None
         vao = self.ctx.vertex_array(prog, [(self._vbo, "2f", "in_pos")])
         self._programs[key] = (prog, vao)
+        while len(self._programs) > PROGRAM_CACHE_SIZE:
+            _, (old_prog, old_vao) = self._programs.popitem(last=False)
+            old_vao.release()
+            old_prog.release()
         return prog, vao
 
     def _set_uniforms(self, prog, s: FrameSettings, width: int, height: int, textures) -> None:

@@ -73,6 +73,21 @@ def test_programs_are_cached_by_source():
     assert len(r._programs) == 2
 
 
+def test_the_program_cache_is_bounded(monkeypatch):
+    import harness.render as render
+
+    monkeypatch.setattr(render, "PROGRAM_CACHE_SIZE", 2)
+    r = Renderer()
+    programs = [program_from_string(GRADIENT.replace("-2.5", f"-{i}.5")) for i in range(3)]
+    for p in programs:
+        r.render(p, FrameSettings(2, 2))
+    assert len(r._programs) == 2
+    r.render(programs[1], FrameSettings(2, 2))  # still cached: the least recent (0) went first
+    assert len(r._programs) == 2
+    img, _ = r.render(programs[0], FrameSettings(2, 2))  # compiled again, and still correct
+    assert img[0, 0, 2] == -0.5
+
+
 def test_a_render_that_never_ends_is_abandoned_and_the_next_render_works(session):
     start = time.monotonic()
     with pytest.raises(RenderTimeout, match="no result after 2 s"):
