@@ -63,4 +63,18 @@ float dispSphericalWaveLipschitz(vec3 p, vec3 c, float f, float a) {
     return abs(a) * f * sqrt(1.0 / (rho * rho) + 1.0 / (rhoAxis * rhoAxis));
 }
 
+// A bound of |grad (sdSphere + the wave)| over the whole ball of radius r around p: with
+// rho_min = |p - c| - r and rho_axis_min = rho_axis - r the smallest distances the ball reaches,
+//   L = 1 + |a| f sqrt(1 / rho_min^2 + min(1 / rho_axis_min, f / rho_min)^2)
+// (the azimuthal term's cos(f ph) is multiplied by sin(f th), and |sin(f th)| <= f |sin th|
+// keeps it finite at the poles). Marching d / L(p, |d|) is then safe: the step stays inside the
+// ball the bound covers (shaders/06_displacement.glsl's header has the argument; Hart 1996, 2.2).
+float dispSphericalWaveLipschitzBall(vec3 p, vec3 c, float f, float a, float r) {
+    vec3 q = p - c;   // a rotation about the sphere's axis changes neither rho nor rho_axis
+    float rhoMin = max(length(q) - r, 1e-4);
+    float rhoAxisMin = max(length(q.xz) - r, 1e-6);
+    float azimuthal = min(1.0 / rhoAxisMin, f / rhoMin);
+    return 1.0 + abs(a) * f * sqrt(1.0 / (rhoMin * rhoMin) + azimuthal * azimuthal);
+}
+
 #endif // DISPLACE_GLSL

@@ -94,12 +94,7 @@ float distortedSphere(vec3 p) {
 
 // A bound of |grad distortedSphere| over the ball of radius r around p (see the header).
 float distortedSphereLipschitz(vec3 p, float r) {
-    vec3 q = p - SPHERE_CENTER;   // rotation about the axis changes neither rho nor rho_axis
-    float rhoMin = max(length(q) - r, 1e-4);
-    float rhoAxisMin = max(length(q.xz) - r, 1e-6);
-    float af = abs(DISTORTION_AMPLITUDE) * DISTORTION_FREQUENCY;
-    float azimuthal = min(1.0 / rhoAxisMin, DISTORTION_FREQUENCY / rhoMin);
-    return 1.0 + af * sqrt(1.0 / (rhoMin * rhoMin) + azimuthal * azimuthal);
+    return dispSphericalWaveLipschitzBall(p, SPHERE_CENTER, DISTORTION_FREQUENCY, DISTORTION_AMPLITUDE, r);
 }
 
 float map(vec3 p) {

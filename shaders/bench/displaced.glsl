@@ -34,12 +34,7 @@ float distortedSphere(vec3 p) {
 
 // shaders/06's bound of |grad distortedSphere| over the ball of radius r around p.
 float distortedSphereLipschitz(vec3 p, float r) {
-    vec3 q = p - SPHERE_CENTER;
-    float rhoMin = max(length(q) - r, 1e-4);
-    float rhoAxisMin = max(length(q.xz) - r, 1e-6);
-    float af = AMPLITUDE * FREQUENCY;
-    float azimuthal = min(1.0 / rhoAxisMin, FREQUENCY / rhoMin);
-    return 1.0 + af * sqrt(1.0 / (rhoMin * rhoMin) + azimuthal * azimuthal);
+    return dispSphericalWaveLipschitzBall(p, SPHERE_CENTER, FREQUENCY, AMPLITUDE, r);
 }
 
 float map(vec3 p) {
