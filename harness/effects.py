@@ -189,13 +189,15 @@ def format_costs(title: str, rows: list[EffectCost]) -> str:
         f"{'effect':18} {'default':>7} {'ms on':>8} {'ms off':>8} {'evals/px on':>12} {'off':>8} "
         f"{'tokens on':>10} {'off':>6} {'PSNR on/off':>12} {'mean |diff|':>11}"
     )
+    width = max(7, *(len(r.default) for r in rows))  # a default may be a view expression
+    head = head.replace(f"{'default':>7}", f"{'default':>{width}}")
     lines = [title, head]
     for r in rows:
         ev_on = f"{r.evaluations_on:.1f}" if r.evaluations_on is not None else "n/a"
         ev_off = f"{r.evaluations_off:.1f}" if r.evaluations_off is not None else "n/a"
         psnr = "identical" if r.psnr == float("inf") else f"{r.psnr:.1f} dB"
         lines.append(
-            f"{r.effect:18} {r.default:>7} {r.ms_on:8.2f} {r.ms_off:8.2f} {ev_on:>12} {ev_off:>8} "
+            f"{r.effect:18} {r.default:>{width}} {r.ms_on:8.2f} {r.ms_off:8.2f} {ev_on:>12} {ev_off:>8} "
             f"{r.tokens_on:>10} {r.tokens_off:>6} {psnr:>12} {r.mean_abs_diff:>11.2f}"
         )
     return "\n".join(lines)

@@ -20,9 +20,10 @@
 #endif
 
 // Effects: soft shadows on the floor of the gallery and the transformations view (the single
-// sphere and cube of Figures 8 and 10 float in an empty scene, lit by Lambert and Phong only).
+// sphere and cube of Figures 8 and 10 float in an empty scene, lit by Lambert and Phong only),
+// so only those two views declare them; the others compile no shadow code.
 #ifndef EFFECT_SHADOWS
-#define EFFECT_SHADOWS 1
+#define EFFECT_SHADOWS (VIEW == 5 || VIEW == 6)
 #endif
 
 // The camera circles the 3D scenes at this many radians per second (0 holds it still).

@@ -20,13 +20,14 @@
 #define VIEW 0
 #endif
 
-// Effects: fog for the infinite lattice of Figure 18 (without it the far copies alias into
-// noise at the horizon); soft shadows on the floor of the limited and mirrored views.
+// Effects, per view: fog in the 3D views, above all for the infinite lattice of Figure 18
+// (without it the far copies alias into noise at the horizon); soft shadows only on the floor of
+// the limited and mirrored views. The 2D panels (VIEW 0-4) declare none.
 #ifndef EFFECT_FOG
-#define EFFECT_FOG 1
+#define EFFECT_FOG (VIEW >= 5)
 #endif
 #ifndef EFFECT_SHADOWS
-#define EFFECT_SHADOWS 1
+#define EFFECT_SHADOWS (VIEW == 6 || VIEW == 7)
 #endif
 
 // Figure 18's camera flies along -z at this speed: 6.5 / FLY_SPEED seconds per lattice cell.

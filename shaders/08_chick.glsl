@@ -11,18 +11,20 @@
 // steps / 100; red = step cap). Shadows and AO can be switched off with -D EFFECT_SHADOWS=0 and
 // -D EFFECT_AO=0. In Shadertoy the chick bobs and turns its head (iTime).
 
-#ifndef EFFECT_SHADOWS
-#define EFFECT_SHADOWS 1
-#endif
-#ifndef EFFECT_AO
-#define EFFECT_AO 1
-#endif
-#ifndef EFFECT_SPECULAR
-#define EFFECT_SPECULAR 1
-#endif
-
 #ifndef VIEW
 #define VIEW 0
+#endif
+
+// Effects, per view: the shaded chick needs all three; the AO view only its occlusion term; the
+// step-count view none.
+#ifndef EFFECT_SHADOWS
+#define EFFECT_SHADOWS (VIEW == 0)
+#endif
+#ifndef EFFECT_AO
+#define EFFECT_AO (VIEW <= 1)
+#endif
+#ifndef EFFECT_SPECULAR
+#define EFFECT_SPECULAR (VIEW == 0)
 #endif
 #ifndef MAX_STEPS
 #define MAX_STEPS 160

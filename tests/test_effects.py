@@ -218,3 +218,23 @@ def test_cli_effects_prints_one_row_per_declared_effect(tmp_path, capsys):
     out = capsys.readouterr().out
     rows = [line.split()[0] for line in out.splitlines() if line.startswith("EFFECT_")]
     assert rows == ["EFFECT_SHADOWS", "EFFECT_AO"]
+
+
+@pytest.mark.parametrize(
+    "shader,view,absent,present",
+    [
+        ("shaders/05_domain_repetition.glsl", "5", ["float softShadow("], ["vec3 applyFog("]),
+        ("shaders/05_domain_repetition.glsl", "0", ["float softShadow(", "vec3 applyFog("], []),
+        ("shaders/05_domain_repetition.glsl", "6", [], ["float softShadow(", "vec3 applyFog("]),
+        ("shaders/03_sdf_primitives.glsl", "2", ["float softShadow("], []),
+        ("shaders/08_chick.glsl", "2", ["float softShadow(", "float ambientOcclusion("], []),
+        ("shaders/08_chick.glsl", "1", ["float softShadow("], ["float ambientOcclusion("]),
+    ],
+)
+def test_each_view_compiles_only_the_effects_it_shows(shader, view, absent, present):
+    from harness.export import export_shader
+
+    code = export_shader(REPO_ROOT / shader, {"VIEW": view}).image
+    defined = {name: re.search(rf"^{re.escape(name)}\w", code, re.M) is not None for name in absent + present}
+    assert not any(defined[n] for n in absent), (view, defined)  # a definition, not a comment naming it
+    assert all(defined[n] for n in present), (view, defined)
