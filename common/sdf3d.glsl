@@ -25,8 +25,10 @@ float sdBox(vec3 p, vec3 b) {
     return length(max(d, 0.0)) + min(max(d.x, max(d.y, d.z)), 0.0);
 }
 
-// 4D box (the tesseract when b is the same on every axis) with half size b. Exact in R^4; a 3D
-// slice at fixed p.w is a 3D SDF that is exact too (the thesis, end of 3.1.2). (Thesis Code 4.)
+// 4D box (the tesseract when b is the same on every axis) with half size b. Exact in R^4. Read
+// on a 3D slice at fixed p.w (the thesis, end of 3.1.2) it is a bound of the slice's own SDF:
+// exact outside the slice's box while |p.w| <= b.w, but inside it may return the nearer w faces
+// (-(b.w - |p.w|)), smaller in magnitude than the 3D distance. Safe for marching. (Thesis Code 4.)
 float sdBox(vec4 p, vec4 b) {
     vec4 d = abs(p) - b;
     return length(max(d, 0.0)) + min(max(max(d.x, d.y), max(d.z, d.w)), 0.0);
