@@ -13,6 +13,8 @@ from .render import FrameSettings
 def apply_effect_options(args) -> None:
     """Turn `--effect NAME` / `--no-effect NAME` into `-D EFFECT_X=1/0` on `args.defines`, with a
     note on stderr for each effect the shader does not declare (switching it changes nothing)."""
+    if not args.effects_on and not args.effects_off:
+        return  # (and skip importing harness.effects: scikit-image costs ~0.8 s of start-up)
     from .effects import effect_defines, undeclared_notes
 
     switched = effect_defines(args.effects_on, args.effects_off)

@@ -26,7 +26,6 @@ from pathlib import Path
 from statistics import median
 
 import numpy as np
-from skimage.metrics import peak_signal_noise_ratio
 
 from .errors import UsageError
 from .glsl_cpp import resolve_conditionals
@@ -130,6 +129,8 @@ def mean_evaluations(
 
 def image_difference(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     """(PSNR in dB, mean absolute difference in 8-bit levels) of the rgb of two float images."""
+    from skimage.metrics import peak_signal_noise_ratio  # slow to import: only when measuring
+
     a8, b8 = to_display(a)[..., :3], to_display(b)[..., :3]
     if np.array_equal(a8, b8):
         return float("inf"), 0.0
