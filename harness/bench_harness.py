@@ -21,6 +21,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from .files import write_text_atomic
 from .preprocess import REPO_ROOT
 from .render import FrameSettings
 from .session import Session, load_program
@@ -126,11 +127,12 @@ def run_bench_harness(
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     machine = f"{platform.machine()}, {os.cpu_count()} cores, {renderer}"
-    (out_dir / "results.json").write_text(
-        json.dumps({"machine": machine, "rows": [asdict(r) for r in rows]}, indent=2)
+    write_text_atomic(
+        out_dir / "results.json",
+        json.dumps({"machine": machine, "rows": [asdict(r) for r in rows]}, indent=2),
     )
     table = format_table(rows, machine)
-    (out_dir / "report.md").write_text(table)
+    write_text_atomic(out_dir / "report.md", table)
     print(table)
     return rows
 

@@ -4,6 +4,7 @@ copies: docs/img/bench-*.png and the generated block of docs/bench.md."""
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 import shutil
@@ -14,6 +15,7 @@ from . import bench_answers as answers
 from .bench import BenchRun, SceneRun
 from .bench_metrics import FIELDS, BenchResult, flip_available
 from .bench_plots import plot_clouds, plot_errors, plot_heatmaps, plot_pareto
+from .files import write_text_atomic
 from .preprocess import REPO_ROOT
 
 PLOTS = [
@@ -62,15 +64,16 @@ def write_json(bench: BenchRun, path: Path) -> None:
         ],  # fmt: skip
         "results": [{k: _clean(v) for k, v in asdict(r).items()} for r in bench.results],
     }
-    path.write_text(json.dumps(doc, indent=1) + "\n")
+    write_text_atomic(path, json.dumps(doc, indent=1) + "\n")
 
 
 def write_csv(results: list[BenchResult], path: Path) -> None:
-    with path.open("w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=FIELDS)
-        writer.writeheader()
-        for r in results:
-            writer.writerow({k: "" if v is None else v for k, v in asdict(r).items()})
+    buffer = io.StringIO(newline="")
+    writer = csv.DictWriter(buffer, fieldnames=FIELDS)
+    writer.writeheader()
+    for r in results:
+        writer.writerow({k: "" if v is None else v for k, v in asdict(r).items()})
+    write_text_atomic(path, buffer.getvalue())
 
 
 def write_plots(bench: BenchRun, out_dir: Path) -> list[str]:
@@ -218,7 +221,7 @@ def update_docs_page(section: str, page: Path = DOCS_PAGE) -> None:
         text = text.rstrip("\n") + f"\n\n{BLOCK_START}\n{BLOCK_END}\n"
     head, rest = text.split(BLOCK_START, 1)
     _, tail = rest.split(BLOCK_END, 1)
-    page.write_text(f"{head}{BLOCK_START}\n\n{section}\n{BLOCK_END}{tail}")
+    write_text_atomic(page, f"{head}{BLOCK_START}\n\n{section}\n{BLOCK_END}{tail}")
 
 
 def write_outputs(bench: BenchRun, out_dir: Path, docs: bool = False) -> None:
@@ -226,7 +229,7 @@ def write_outputs(bench: BenchRun, out_dir: Path, docs: bool = False) -> None:
     write_json(bench, out_dir / "results.json")
     write_csv(bench.results, out_dir / "results.csv")
     plots = write_plots(bench, out_dir)
-    (out_dir / "report.md").write_text(build_report(bench, plots))
+    write_text_atomic(out_dir / "report.md", build_report(bench, plots))
     if docs:
         DOCS_IMG.mkdir(parents=True, exist_ok=True)
         for name in plots:

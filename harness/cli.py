@@ -200,6 +200,7 @@ def _cmd_check(args) -> int:
         parse_times,
         rows_as_dicts,
     )
+    from .files import write_text_atomic
     from .session import Session
 
     sizes = parse_sizes(args.sizes) if args.sizes else DEFAULT_SIZES
@@ -210,8 +211,7 @@ def _cmd_check(args) -> int:
             rows += check_shader(session, shader, sizes, times, args.defines)
     print(format_rows(rows))
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(rows_as_dicts(rows), indent=2))
+        write_text_atomic(args.json, json.dumps(rows_as_dicts(rows), indent=2))
     bad = [r for r in rows if not r.ok]
     if bad:
         print(f"raymarch check: {len(bad)} of {len(rows)} renders have NaN or Inf pixels", file=sys.stderr)

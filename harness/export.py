@@ -26,6 +26,7 @@ from pathlib import Path
 
 from .errors import ShaderError
 from .export_common import split_common
+from .files import write_text_atomic
 from .glsl_cpp import Knob, Macro, Resolved, resolve_conditionals
 from .glsl_decls import Decl, reachable, split_declarations
 from .preprocess import Origin, Source, normalize_defines, preprocess_file
@@ -445,6 +446,5 @@ def write_export(export: Export, output: Path | None, as_json: bool) -> str:
     """The text to write (Image tab, or Shadertoy JSON); written to `output` when given."""
     text = json.dumps(export.to_json(), indent=1) + "\n" if as_json else export.image
     if output is not None:
-        output.parent.mkdir(parents=True, exist_ok=True)
-        output.write_text(text, encoding="utf-8")
+        write_text_atomic(output, text)
     return text

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import html
-import os
-import tempfile
 from pathlib import Path
 
 from tqdm import tqdm
 
-from .image import publish, write_image
+from .files import write_text_atomic
+from .image import write_image
 from .manifest import Figure, load_manifest
 from .session import Session
 
@@ -59,9 +58,4 @@ def write_index(out_dir: Path, figures: list[Figure]) -> Path:
         "img{max-width:100%;height:auto;image-rendering:pixelated}code{font-size:11px;color:#9c9}</style>"
         "</head><body><h1>Ray marching: the thesis figures</h1>\n" + "\n".join(rows) + "\n</body></html>\n"
     )
-    path = out_dir / "index.html"
-    fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=".index.", suffix=".html")
-    with os.fdopen(fd, "w", encoding="utf-8") as fh:
-        fh.write(page)
-    publish(tmp, path)
-    return path
+    return write_text_atomic(out_dir / "index.html", page)

@@ -16,13 +16,12 @@ from __future__ import annotations
 
 import html
 import json
-import os
 import shutil
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 from .export import KnobValue, export_shader
+from .files import write_text_atomic
 from .manifest import Figure, load_manifest
 from .webgl_js import runner_script
 
@@ -211,9 +210,4 @@ def write_gallery(out_dir: Path, only: list[str] | None = None, size: tuple[int,
         + "\n".join(_figure_html(e) for e in entries)
         + f"\n<script>\n{script}\n</script></body></html>\n"
     )
-    path = out_dir / "index.html"
-    fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=".index.", suffix=".html")
-    with os.fdopen(fd, "w", encoding="utf-8") as fh:
-        fh.write(page)
-    os.replace(tmp, path)
-    return path
+    return write_text_atomic(out_dir / "index.html", page)

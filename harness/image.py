@@ -1,31 +1,17 @@
-"""Image files: PNG (8-bit, clamped, as the site displays it) and EXR (raw float32), written atomically.
-
-Every write goes to a temporary file in the target's folder and is renamed over the target only
-once complete, so an interrupted or failed write never leaves a truncated image and never replaces
-a good file with a partial one.
-"""
+"""Image files: PNG (8-bit, clamped, as the site displays it) and EXR (raw float32), written
+atomically (harness.files)."""
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import OpenImageIO as oiio
 
 from .errors import HarnessError, UsageError
+from .files import write_atomic
 
 FORMATS = {".png": "uint8", ".exr": "float"}
-
-
-def publish(tmp: str, path: Path) -> None:
-    """Give a finished temporary file the permissions a new file would get, then rename it over
-    `path` (mkstemp creates files readable by their owner only)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)
-    os.replace(tmp, path)
 
 
 def to_display(image: np.ndarray) -> np.ndarray:
@@ -44,11 +30,9 @@ def check_output_path(path: str | Path) -> Path:
 def write_image(path: str | Path, image: np.ndarray) -> Path:
     """Write H x W x C `image` (row 0 at top) to .png or .exr atomically; return the path."""
     path = check_output_path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     data = to_display(image) if path.suffix.lower() == ".png" else np.asarray(image, dtype=np.float32)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
+
+    def write(tmp: str) -> None:
         h, w = data.shape[:2]
         channels = 1 if data.ndim == 2 else data.shape[2]
         out = oiio.ImageOutput.create(tmp)
@@ -59,11 +43,8 @@ def write_image(path: str | Path, image: np.ndarray) -> Path:
             spec.attribute("compression", "zip")
         if not out.open(tmp, spec) or not out.write_image(data) or not out.close():
             raise HarnessError(f"{path}: write failed: {out.geterror()}")
-        publish(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+
+    return write_atomic(path, write)
 
 
 def read_image(path: str | Path) -> np.ndarray:
