@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import UsageError
+from .preprocess import normalize_defines
 from .render import FrameSettings
 from .session import Session, load_program
 from .shadertoy import stats_available
@@ -74,7 +75,7 @@ def check_shader(
     program = load_program(shader, defines)
     stats_program = None
     if stats_available(program.source):
-        stats_program = load_program(shader, {**_as_dict(defines), "MARCH_STATS": "1"})
+        stats_program = load_program(shader, {**normalize_defines(defines), "MARCH_STATS": "1"})
     rows = []
     for w, h in sizes:
         for t in times:
@@ -87,12 +88,6 @@ def check_shader(
                 share = float(stats[..., 2].mean())  # channel 2: 1 where the step cap ended the ray
             rows.append(CheckRow(str(shader), f"{w}x{h}", t, nan, inf, outside, w * h, share))
     return rows
-
-
-def _as_dict(defines) -> dict[str, str]:
-    from .preprocess import normalize_defines
-
-    return normalize_defines(defines)
 
 
 def format_rows(rows: list[CheckRow]) -> str:

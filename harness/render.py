@@ -153,7 +153,7 @@ class Renderer:
                 (float(t.width), float(t.height), 1.0) if t is not self._black else (0.0, 0.0, 0.0)
                 for t in textures
             ],
-            "iMouse": tuple(float(v) * (s.ssaa if i < 4 else 1) for i, v in enumerate(s.mouse)),
+            "iMouse": tuple(float(v) * s.ssaa for v in s.mouse),  # pixels, all four: on the large target
             "iDate": tuple(float(v) for v in date),
             "iSampleRate": SAMPLE_RATE,
         }

@@ -106,8 +106,7 @@ class RenderWorker:
         limit = self.timeout if timeout is None else timeout
         try:
             self._conn.send(request)
-            if not self._conn.poll(limit):
-                self.close()
+            if not self._conn.poll(limit):  # the handler below kills the worker
                 raise RenderTimeout(
                     f"{what}: no result after {limit:g} s; the render was abandoned. "
                     "If the shader loops forever, fix the loop; if it is just slow, "

@@ -42,7 +42,7 @@ FAR_SCALES = [333.0, 3333.0, 33333.0, 333333.0]
 
 @pytest.mark.parametrize("scale", FAR_SCALES)
 def test_far_field_with_footprint_epsilon_matches_the_analytic_render(session, scale):
-    m = march_sphere(session, scale, FOOTPRINT="1")
+    m = march_sphere(session, scale, FOOTPRINT="1.0", EPSILON="0.0")
     # Footprint termination stops within half a pixel of the surface, which widens the sphere by
     # at most a pixel at its silhouette: measured 0.58-0.64% of pixels at every scale.
     assert m["mismatch"] <= 0.01, m
@@ -70,7 +70,7 @@ def test_grazing_plane_at_the_default_step_cap(session):
     # A pixel-footprint epsilon ends grazing rays once the plane is inside the pixel's cone: no
     # ground lost even at 150 steps, at the price of at most one row of pixels just above the
     # horizon counted as ground (measured 134 pixels of a 160-pixel row).
-    lost, extra = lost_and_extra(FOOTPRINT="1", MAX_STEPS="150")
+    lost, extra = lost_and_extra(FOOTPRINT="1.0", EPSILON="0.0", MAX_STEPS="150")
     assert lost == 0.0 and 0 < extra <= W
 
 
