@@ -111,6 +111,9 @@ class SceneRun:
     pictures: dict[str, np.ndarray] = field(default_factory=dict)  # label -> H x W x 4 (some)
     seconds: float = 0.0
     map_cost_ns: float | None = None  # one evaluation of map at one pixel (the map cost probe)
+    # when and how it ran (date, commit, load, llvmpipe, mode, shader hash: harness/bench/store.py)
+    conditions: dict = field(default_factory=dict)
+    stale: str = ""  # why its stored results no longer match the shader and sweep ("": they do)
 
 
 @dataclass

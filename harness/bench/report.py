@@ -1,5 +1,6 @@
-"""Writing a benchmark run: results.json, results.csv, the plots, report.md, and (docs) the README's
-copies: docs/img/bench-*.png and the generated block of docs/bench.md."""
+"""Writing a benchmark run: each scene stored on its own (harness/bench/store.py), then, from every
+stored scene, results.json, results.csv, the plots, report.md, and (docs) the README's copies:
+docs/img/bench-*.png and the generated block of docs/bench.md."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import csv
 import io
 import json
 import math
+import platform
 import shutil
 from dataclasses import asdict
 from pathlib import Path
@@ -18,6 +20,7 @@ from . import cloud_answers, costs
 from .metrics import flip_available
 from .model import FIELDS, BenchResult, BenchRun, SceneRun
 from .plots import plot_clouds, plot_errors, plot_heatmaps, plot_pareto
+from .store import conditions_table, load_all, save_scene
 
 PLOTS = [
     "bench-pareto-time.png",
@@ -60,6 +63,8 @@ def write_json(bench: BenchRun, path: Path) -> None:
                 "seconds": round(s.seconds, 1),
                 "settings": len(s.results),
                 "map_cost_ns": None if s.map_cost_ns is None else round(s.map_cost_ns, 2),
+                "conditions": s.conditions,
+                "stale": s.stale,
             }
             for s in bench.scenes
         ],  # fmt: skip
@@ -152,18 +157,26 @@ def scene_table(run: SceneRun) -> str:
 def key_section(bench: BenchRun, img_prefix: str, plots: list[str]) -> str:
     """The answers and key tables (the part docs/bench.md carries)."""
     results = bench.results
-    sizes = ", ".join(f"{s.scene.name} {s.size[0]}x{s.size[1]}" for s in bench.scenes)
+    sizes = ", ".join(f"{s.scene.name} {s.size[0]}x{s.size[1]}" for s in bench.scenes) or "none"
     if flip_available():
         flip = "FLIP: mean LDR FLIP from `flip-evaluator`."
     else:
         flip = "FLIP: not reported (`flip-evaluator` is not installed)."
-    mode = "quick" if bench.quick else "full"
+    stale = [s.scene.name for s in bench.scenes if s.stale]
+    warning = (
+        [f"**Stale:** {', '.join(stale)} ran an older shader or sweep than the current one (the table "
+         "says which); its numbers below are that older code's until `raymarch bench --scene NAME --docs` "
+         "runs it again.", ""] if stale else []
+    )  # fmt: skip
     parts = [
-        f"Run: {mode} ({len(results)} settings in {bench.seconds / 60:.1f} min) "
-        f"on {bench.machine}; sizes {sizes}; time = median of the timed draws (at least "
-        f"{bench.repeats - 1} after a warm-up draw, more for fast settings, in {bench.timing_passes} "
-        f"pass{'es' if bench.timing_passes > 1 else ''}). {flip}",
+        f"{len(results)} settings on {bench.machine}, each scene from its own stored run (`raymarch bench "
+        "--scene NAME --docs` refreshes one and keeps the others); sizes "
+        f"{sizes}; time = median of the timed draws (at least repeats - 1 after a warm-up draw, more for "
+        f"fast settings; a full run times every setting in 2 passes, a quick one in 1). {flip}",
         "",
+        conditions_table(bench.scenes),
+        "",
+        *warning,
         f"### The cheapest setting at PSNR >= {answers.TARGET_PSNR:g} dB on the sphere scene",
         "",
         answers.cheapest_at_target(results),
@@ -245,15 +258,31 @@ def update_docs_page(section: str, page: Path | None = None) -> None:
     write_text_atomic(page, f"{head}{BLOCK_START}\n\n{section}\n{BLOCK_END}{tail}")
 
 
-def write_outputs(bench: BenchRun, out_dir: Path, docs: bool = False) -> None:
+def stored_bench(out_dir: Path, machine: str) -> BenchRun:
+    """Every scene stored under `out_dir` as one run (harness/bench/store.py)."""
+    scenes = load_all(out_dir)
+    if not machine and scenes:  # nothing ran: the machine the stored scenes name
+        c = scenes[0].conditions
+        machine = f"{platform.machine()}, {c.get('cores')} cores, {c.get('renderer')}"
+    quick = bool(scenes) and all(s.conditions.get("mode") == "quick" for s in scenes)
+    repeats = max((s.conditions.get("repeats", 0) for s in scenes), default=0)
+    return BenchRun(quick, machine, repeats, scenes, seconds=sum(s.seconds for s in scenes))
+
+
+def write_outputs(bench: BenchRun, out_dir: Path, docs: bool = False, docs_root: Path | None = None) -> None:
+    """Store the scenes `bench` ran, then write the results, plots, report and (docs) the docs'
+    copies from every stored scene: the ones this run left alone are kept."""
     ensure_folder(out_dir)
+    for run in bench.scenes:
+        save_scene(run, out_dir)
+    bench = stored_bench(out_dir, bench.machine)
     write_json(bench, out_dir / "results.json")
     write_csv(bench.results, out_dir / "results.csv")
     plots = write_plots(bench, out_dir)
     write_text_atomic(out_dir / "report.md", build_report(bench, plots))
     if docs:
-        img = docs_dir() / "img"
-        ensure_folder(img)
+        root = docs_root or docs_dir()
+        img = ensure_folder(root / "img")
         for name in plots:
             shutil.copyfile(out_dir / name, img / name)
-        update_docs_page(key_section(bench, "img/", plots))
+        update_docs_page(key_section(bench, "img/", plots), root / "bench.md")

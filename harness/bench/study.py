@@ -3,7 +3,8 @@
 For each scene (harness/bench/sweep.py) the reference picture is built first (closed form in
 float64, harness/bench/reference.py, or a very-high-step render), then every setting of the sweep
 is rendered (harness/bench/run.py) and measured against it (harness/bench/metrics.py). The run
-writes out/bench/results.json and results.csv, the plots (harness/bench/plots.py) and
+stores each scene's results under out/bench/scenes/ (harness/bench/store.py), then writes, from
+every stored scene, out/bench/results.json and results.csv, the plots (harness/bench/plots.py) and
 out/bench/report.md (harness/bench/report.py, whose answers harness/bench/answers.py finds in the
 results). With `docs=True` (`make bench`) it also copies the plots the README shows to
 docs/img/bench-*.png and the report's key table into docs/bench.md. A report, never a test: the
@@ -31,6 +32,7 @@ from .plots import ERROR_LABELS
 from .reference import ANALYTIC
 from .run import SettingRenderer
 from .scenes import SCENE_BY_NAME, SCENES
+from .store import conditions
 from .sweep import sweep
 
 SURFACE_SIZE = {True: (160, 90), False: (320, 180)}  # quick, full
@@ -168,7 +170,10 @@ def run_bench(
         # megabyte each on llvmpipe), and a full run compiles over a thousand.
         with Session(timeout=600) as session:
             machine = machine or machine_description(session)
-            runs.append(run_scene(session, scene, quick, repeats, progress=progress, timing_passes=passes))
+            load_start = os.getloadavg()[0]
+            run = run_scene(session, scene, quick, repeats, progress=progress, timing_passes=passes)
+            run.conditions = conditions(scene, quick, session.info(), repeats, passes, load_start)
+            runs.append(run)
     bench = BenchRun(quick, machine, repeats, runs)
     bench.seconds = time.perf_counter() - start
     return bench

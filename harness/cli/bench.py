@@ -34,12 +34,24 @@ def bench_command(args) -> int:
     ensure_folder(args.output)
     if args.docs:
         docs_dir()  # refuse before the run, not after it, outside a clone
+    from ..bench.model import BenchRun
     from ..bench.report import write_outputs
-    from ..bench.study import run_bench
+    from ..bench.study import run_bench, select_scenes
 
-    bench = run_bench(quick=args.quick, scenes=args.scene, repeats=args.repeats, progress=not args.quiet)
+    if args.stored:  # no run: the report (and docs) from the scenes stored under --output
+        if args.scene or args.quick:
+            raise UsageError("--stored runs no scene: it takes neither --scene nor --quick")
+        from ..bench.store import load_all
+
+        if not load_all(args.output):
+            where = f"{args.output}/scenes"
+            raise UsageError(f"--stored: no scene is stored in {where}; run `raymarch bench` first")
+        bench = BenchRun(False, "", args.repeats, [])
+    else:
+        select_scenes(args.scene)  # an unknown name is told before anything runs
+        bench = run_bench(quick=args.quick, scenes=args.scene, repeats=args.repeats, progress=not args.quiet)
     write_outputs(bench, args.output, docs=args.docs)
-    if not args.quiet:
+    if not args.quiet and not args.stored:
         print(f"{len(bench.results)} settings in {bench.seconds:.0f} s: {args.output}/report.md")
     return 0
 
@@ -151,5 +163,8 @@ def register(sub) -> None:
     m.add_argument("--scene", action="append", default=[], metavar="NAME", help="one scene (repeatable)")
     m.add_argument("--repeats", type=int, default=6, metavar="N", help="draws per timing, 1st a warm-up")
     m.add_argument("--docs", action="store_true", help="also update docs/bench.md and docs/img/bench-*.png")
+    m.add_argument(
+        "--stored", action="store_true", help="run nothing: write the report from the scenes stored in DIR"
+    )
     add_verbosity_options(m)
     m.set_defaults(func=bench_command)
