@@ -1,5 +1,6 @@
 """Drawing a pass graph: frames 0..N in order, buffers kept on the GPU, the Image drawn and read
-back for frame N only (no pass reads it; an Image that discards is drawn every frame).
+back for frame N only (no pass reads it; an Image that discards is drawn every frame), a buffer
+pass whose output cannot have changed not drawn again (harness/graph/reuse.py).
 
 A `Chain` owns, for one graph at one size, two RGBA32F textures per buffer (the one last written
 is what readers see; the next pass writes the other), the input textures, the keyboard texture
@@ -23,6 +24,7 @@ from ..errors import RenderError
 from ..render import Compiled, FrameSettings, Renderer, check_size
 from .cube import CubeTarget, cube_texture
 from .passes import CUBE, DEFAULT_FPS, KEYBOARD_SIZE, Channel, PassGraph, keyboard_state
+from .reuse import PassReuse
 from .spread import SpreadTarget, spread_programs
 
 Progress = Callable[[str, int], None]  # ("frame", n): frame n is about to be drawn
@@ -54,6 +56,7 @@ class Chain:
         self.textures: dict[int, object] = {}  # id(Texture.pixels) -> GL texture
         self.keyboard = self.ctx.texture(KEYBOARD_SIZE, 1, bytes(KEYBOARD_SIZE[0] * KEYBOARD_SIZE[1]))
         self.keyboard_bytes = bytes(KEYBOARD_SIZE[0] * KEYBOARD_SIZE[1])  # what it holds: uploaded on change
+        self.reuse = PassReuse(len(graph.passes))  # a pass whose output cannot have changed is not drawn
         # each pass's linked program, resolved once per render call (GraphRenderer.render sets it)
         self.compiled: list[Compiled] = []
         # No pass reads the Image, so a frame nobody asked for needs its buffers only; unless the
@@ -155,10 +158,11 @@ class Chain:
         if keys != self.keyboard_bytes:
             self.keyboard.write(keys)
             self.keyboard_bytes = keys
+            self.reuse.changed("keyboard")
         self.ctx.finish()
         start = time.perf_counter()
         for pass_index, p in enumerate(self.graph.passes):
-            if not p.output and not image:
+            if (not p.output and not image) or self.reuse.skip(pass_index, p, self.compiled[pass_index]):
                 continue
             sources = self._bind(pass_index)
             res = [
@@ -172,6 +176,7 @@ class Chain:
                     self.r.draw_pass, self.compiled[pass_index], settings, resolutions=res, times=times
                 )
                 self.cube.draw(draw_face)
+                self.reuse.changed(CUBE)
                 continue
             if p.output:
                 index = 1 - self.latest[p.output]
@@ -185,6 +190,7 @@ class Chain:
                 self.r.draw_pass(self.compiled[pass_index], settings, target, (w, h), res, times)
             if p.output:
                 self.latest[p.output] = index
+                self.reuse.changed(p.output)
                 if p.output in self.mip_buffers:
                     self.targets[p.output][index][0].build_mipmaps()
         self.ctx.finish()
