@@ -185,7 +185,8 @@ def plot_errors(runs: list, path: Path) -> Path:
         row[0].imshow(np.clip(run.reference.color, 0, 1), interpolation="nearest")
         row[0].set_title("reference", fontsize=7)
         for ax, label in zip(row[1:], ERROR_LABELS, strict=True):
-            if label not in run.pictures:
+            if label not in run.pictures:  # not in this scene's sweep (the costly scenes' is short)
+                ax.axis("off")
                 continue
             err = np.abs(np.clip(run.pictures[label][..., :3], 0, 1) - np.clip(run.reference.color, 0, 1))
             image = ax.imshow(err.max(axis=-1), cmap="magma", vmin=0.0, vmax=0.5, interpolation="nearest")

@@ -91,7 +91,7 @@ def write_plots(bench: BenchRun, out_dir: Path) -> list[str]:
         plot_pareto(results, "steps_mean", out_dir / PLOTS[1], "mean steps per pixel (primary ray)")
         # What a GPU waits for: a warp of 32 pixels (8 x 4) runs until its slowest pixel is done.
         plot_pareto(results, "steps_tile_max_mean", out_dir / PLOTS[6],
-                    "mean over 8x4 tiles of the tile's most steps (what one GPU warp waits for)")  # fmt: skip
+                    "mean over 8x4 tiles of the tile's most steps\n(what a GPU warp waits for)")  # fmt: skip
         written += [PLOTS[0], PLOTS[1], PLOTS[6]]
     if surfaces:
         # Depth errors count only the pixels where both hit: a setting that loses many surfaces
