@@ -21,7 +21,7 @@ from harness.errors import HarnessError
 from harness.manifest import load_manifest
 from harness.outline import figure_places, load_outline
 from harness.paths import REPO_ROOT
-from harness.web.book import check_links, write_book
+from harness.web.book import check_links, write_book, written_ids
 
 # The thesis's table of contents: every numbered heading it has, in order.
 THESIS_SECTIONS = (
@@ -260,7 +260,6 @@ DRIVER_NOTE = re.compile(r"GL Driver Message \(OpenGL, Performance, .*\): GPU st
 # The book's chapter pages, each a test of its own (xdist spreads them over its workers); the
 # other pages (the library's, the figures list, ...) are one more.
 CHAPTER_PAGES = [page.file for page in load_outline()]
-_STATIC_ID = re.compile(r'\bid="([^"]+)"')
 
 
 def _page_in_chromium(browser, served_book: str, file: str) -> dict:
@@ -284,7 +283,7 @@ def _page_in_chromium(browser, served_book: str, file: str) -> dict:
 
 @functools.cache  # a page's links point into a few other pages, hundreds of times
 def _written_ids(path: Path) -> frozenset[str]:
-    return frozenset(_STATIC_ID.findall(read(path)))
+    return frozenset(written_ids(read(path)))
 
 
 def _check_links(book: Path, served_book: str, file: str, state: dict) -> int:

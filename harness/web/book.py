@@ -54,6 +54,11 @@ _LINK = re.compile(r'\s(?:href|src)="([^"]*)"')
 _ID = re.compile(r'\sid="([^"]+)"')
 
 
+def written_ids(html_text: str) -> list[str]:
+    """The ids a page's HTML declares, in order (a data-id or similar attribute is not one)."""
+    return _ID.findall(html_text)
+
+
 @dataclass
 class Book:
     pages: list[Page]
@@ -210,7 +215,7 @@ def check_links(out_dir: Path) -> None:
     ids: dict[Path, set[str]] = {}
     broken = []
     for p, text in pages.items():
-        found = _ID.findall(text)
+        found = written_ids(text)
         ids[p] = set(found)
         broken += [
             f"{p.relative_to(root)}: id {i} used twice" for i in sorted(set(found)) if found.count(i) > 1
