@@ -245,6 +245,112 @@ float volumeStepAt(float x, float len, float n, float growth) {
     return len * max(p * pow(u, growth) / n, pow(1.0 / n, p));
 }
 
+#ifdef RAY_INSPECT
+// Harness instrumentation (`-D RAY_INSPECT`, never in exported shaders): the ray inspector for a
+// volume march (`raymarch inspect`, docs/inspect.md, harness/inspect/volume.py), as
+// common/march.glsl records a surface march. The inspector's main() runs one pixel's mainImage in
+// many fragments; each keeps one half of one record of the pixel's first view march
+// (volumeInspectIndex 2k: record k's t, step length, extinction sampled and transmittance after
+// it; 2k + 1: its kind, step index, optical depth after it and the light taps so far). Kinds: 1 a
+// view step that sampled the density, 2 a coarse (density-only) sample of the two-level march, 3 a
+// span or a jump the cloud SDF proved empty (no density sampled). The march also keeps its slab
+// and the part it marched, its settings, and its end: the shader's own counters and why it ended.
+const int VOLUME_END_MISS = 0;          // the ray never enters the layer's slab
+const int VOLUME_END_EMPTY = 1;         // the coarse pass found no density: no view step
+const int VOLUME_END_OPAQUE = 2;        // the transmittance fell below the march's cutoff
+const int VOLUME_END_EXIT = 3;          // the march reached the far side of the slab
+const int VOLUME_END_DISTANCE_CAP = 4;  // the march reached the distance cap inside the slab
+const int VOLUME_END_COARSE_CUT = 5;    // the march reached the end the coarse pass set
+const int VOLUME_END_STEP_CAP = 6;      // the step budget ran out inside the slab
+const int VOLUME_END_SEGMENT = 7;       // this frame's segment of a longer march is done
+int volumeInspectIndex = -1;                          // the record half this fragment keeps
+vec4 volumeInspectSample = vec4(0.0);                 // that half
+vec4 volumeInspectEnd = vec4(0.0, -1.0, 0.0, 0.0);    // t, ending (-1 none), steps taken, records
+vec4 volumeInspectSpan = vec4(0.0);                   // slab entry, slab exit, part entry, part exit
+vec4 volumeInspectTotals = vec4(1.0, 0.0, 0.0, 0.0);  // transmittance, optical depth, light taps, coarse samples
+vec4 volumeInspectSettings = vec4(0.0);               // steps, cutoff, distance cap, marches begun
+int volumeInspectRecords = 0;
+bool volumeInspectActive = false;  // the running march is the pixel's first
+float volumeInspectStop = -1.0;    // an ending the loop saw (opaque, step cap), or -1
+float volumeInspectStopT = 0.0;    // and the t where it saw it
+
+// A view march begins over the slab interval `slab` (clipped to tMax), with transmittance
+// `transmittance0` (1, or what earlier segments left); the first of the pixel is recorded.
+void volumeInspectBegin(vec2 slab, float tMax, float cutoff, float transmittance0) {
+    volumeInspectActive = volumeInspectSettings.w == 0.0;
+    volumeInspectSettings.w += 1.0;
+    if (!volumeInspectActive) return;
+    volumeInspectSpan = vec4(slab, slab);
+    volumeInspectSettings.yz = vec2(cutoff, tMax);
+    if (slab.x >= slab.y) volumeInspectEnd = vec4(0.0, float(VOLUME_END_MISS), 0.0, 0.0);
+    else if (transmittance0 <= 0.0) volumeInspectEnd = vec4(slab.x, float(VOLUME_END_OPAQUE), 0.0, 0.0);
+    volumeInspectTotals.x = transmittance0;
+}
+
+// The part of the slab the view steps go over, and how many steps it is laid out in.
+void volumeInspectPart(vec2 part) {
+    if (!volumeInspectActive) return;
+    volumeInspectSpan.zw = part;
+    if (part.x >= part.y && volumeInspectEnd.y < 0.0) {
+        volumeInspectEnd = vec4(part.x, float(VOLUME_END_EMPTY), 0.0, 0.0);
+    }
+}
+void volumeInspectSteps(int steps) {
+    if (volumeInspectActive) volumeInspectSettings.x = float(steps);
+}
+
+// One record: step i of kind `kind` at t, standing for a step of length dt, extinction sigmaT
+// sampled there, the transmittance and optical depth after it, the light taps so far.
+void volumeInspectStep(int kind, int i, float t, float dt, float sigmaT, float transmittance,
+                       float opticalDepth, float lightTaps) {
+    if (!volumeInspectActive || volumeInspectEnd.y >= 0.0) return;
+    int k = 2 * volumeInspectRecords;
+    if (volumeInspectIndex == k) volumeInspectSample = vec4(t, dt, sigmaT, transmittance);
+    if (volumeInspectIndex == k + 1) volumeInspectSample = vec4(float(kind), float(i), opticalDepth, lightTaps);
+    volumeInspectRecords++;
+}
+
+// The loop ended early: `ending` (opaque, step cap) at t, when `cond` holds.
+void volumeInspectStopped(bool cond, int ending, float t) {
+    if (cond && volumeInspectActive && volumeInspectStop < 0.0) {
+        volumeInspectStop = float(ending);
+        volumeInspectStopT = t;
+    }
+}
+
+// The march returned (the shader's own totals): it ended as the loop saw, or else at the end of
+// its part (t = the part's exit): the segment's end, the coarse pass's cut, the distance cap or
+// the slab's far side.
+void volumeInspectFinish(bool segmentEnd, float lastT, float transmittance, float opticalDepth,
+                         float stepsTaken, float lightTaps, float coarseSamples) {
+    if (!volumeInspectActive || volumeInspectEnd.y >= 0.0) return;
+    int ending = volumeInspectStop >= 0.0 ? int(volumeInspectStop)
+               : segmentEnd ? VOLUME_END_SEGMENT
+               : volumeInspectSpan.w < volumeInspectSpan.y ? VOLUME_END_COARSE_CUT
+               : volumeInspectSpan.y >= volumeInspectSettings.z ? VOLUME_END_DISTANCE_CAP : VOLUME_END_EXIT;
+    float t = volumeInspectStop >= 0.0 ? volumeInspectStopT : segmentEnd ? lastT : volumeInspectSpan.w;
+    volumeInspectEnd = vec4(t, float(ending), stepsTaken, float(volumeInspectRecords));
+    volumeInspectTotals = vec4(transmittance, opticalDepth, lightTaps, coarseSamples);
+}
+
+// The hooks the marches call; without RAY_INSPECT they expand to nothing (and the export drops them).
+#define VOLUME_INSPECT_BEGIN(slab, tMax, cutoff, transmittance0) volumeInspectBegin(slab, tMax, cutoff, transmittance0)
+#define VOLUME_INSPECT_PART(part) volumeInspectPart(part)
+#define VOLUME_INSPECT_STEPS(steps) volumeInspectSteps(steps)
+#define VOLUME_INSPECT_STEP(kind, i, t, dt, sigmaT, transmittance, opticalDepth, lightTaps) volumeInspectStep(kind, i, t, dt, sigmaT, transmittance, opticalDepth, lightTaps)
+#define VOLUME_INSPECT_EMPTY(cond, i, t, dt, transmittance) if (cond) volumeInspectStep(3, i, t, dt, 0.0, transmittance, -1.0, -1.0)
+#define VOLUME_INSPECT_STOPPED(cond, ending, t) volumeInspectStopped(cond, ending, t)
+#define VOLUME_INSPECT_FINISH(segmentEnd, lastT, T, depth, steps, taps, coarse) volumeInspectFinish(segmentEnd, lastT, T, depth, steps, taps, coarse)
+#else
+#define VOLUME_INSPECT_BEGIN(slab, tMax, cutoff, transmittance0)
+#define VOLUME_INSPECT_PART(part)
+#define VOLUME_INSPECT_STEPS(steps)
+#define VOLUME_INSPECT_STEP(kind, i, t, dt, sigmaT, transmittance, opticalDepth, lightTaps)
+#define VOLUME_INSPECT_EMPTY(cond, i, t, dt, transmittance)
+#define VOLUME_INSPECT_STOPPED(cond, ending, t)
+#define VOLUME_INSPECT_FINISH(segmentEnd, lastT, T, depth, steps, taps, coarse)
+#endif
+
 #if defined(EFFECT_SCATTERING) && EFFECT_SCATTERING
 
 const float VOLUME_PI = 3.14159265358979;

@@ -316,10 +316,12 @@ CloudMarch marchCloudsFixed(vec3 ro, vec3 rd, vec3 sun, float jitter, vec2 span,
         float sigmaT = cloudExtinction(p, layer, true) * cloudFade(t);
         if (sigmaT > 0.0) cloudSample(m, p, t, step.y, sigmaT, layer, sun, ray);
         cloudProbe(i, t, step.y, sigmaT);
+        VOLUME_INSPECT_STEP(1, i, t, step.y, sigmaT, m.transmittance, m.opticalDepth, m.lightTaps);
         m.stepsTaken += 1.0;
         if (i + 1 == total / 3) m.tThird = m.transmittance;
         if (i + 1 == (2 * total) / 3) m.tTwoThirds = m.transmittance;
         if (m.transmittance < MIN_TRANSMITTANCE) {
+            VOLUME_INSPECT_STOPPED(true, VOLUME_END_OPAQUE, t);
             // Early exit: take the rest as opaque. This changes the result by less than
             // MIN_TRANSMITTANCE times the background, and keeps the sun's disc (40 times brighter
             // than the sky) from glowing through a cloud the march has stopped inside.
@@ -349,6 +351,7 @@ CloudMarch marchCloudsSkipping(vec3 ro, vec3 rd, vec3 sun, float jitter, vec2 sp
         float dt = min(volumeStepAt(t - span.x, len, fine, float(STEP_GROWTH)), span.y - t);
         float empty = cloudEmptyDistance(p, layer);
         m.stepsTaken += 1.0;
+        VOLUME_INSPECT_EMPTY(empty > dt, i, t, empty, m.transmittance);
         if (empty > dt) {
             t += empty;
             continue;
@@ -357,12 +360,15 @@ CloudMarch marchCloudsSkipping(vec3 ro, vec3 rd, vec3 sun, float jitter, vec2 sp
         vec3 q = ro + ts * rd;
         float sigmaT = cloudExtinction(q, layer, true) * cloudFade(ts);
         if (sigmaT > 0.0) cloudSample(m, q, ts, dt, sigmaT, layer, sun, ray);
+        VOLUME_INSPECT_STEP(1, i, ts, dt, sigmaT, m.transmittance, m.opticalDepth, m.lightTaps);
         t += dt;
         if (m.transmittance < MIN_TRANSMITTANCE) {
+            VOLUME_INSPECT_STOPPED(true, VOLUME_END_OPAQUE, ts);
             m.transmittance = 0.0;   // the early exit of marchCloudsFixed
             break;
         }
     }
+    VOLUME_INSPECT_STOPPED(t < span.y, VOLUME_END_STEP_CAP, t);
     return m;
 }
 
@@ -416,10 +422,12 @@ vec2 cloudCoarseSpan(vec3 ro, vec3 rd, vec2 span, CloudLayer layer) {
         }
         float t = span.x + 0.5 * (a + b);
         float sigmaT = cloudCoarseExtinction(ro + t * rd, layer, 0.5 * (b - a));
+        VOLUME_INSPECT_EMPTY(sigmaT < 0.0, j, t, b - a, coarseT);
         if (sigmaT < 0.0) continue;
         cloudCoarseSamples += 1.0;
         if (first < 0.0) first = a;
         coarseT *= beerLambert(sigmaT * cloudFade(t) * (b - a));
+        VOLUME_INSPECT_STEP(2, j, t, b - a, sigmaT * cloudFade(t), coarseT, 0.0, 0.0);
     }
     return first < 0.0 ? vec2(span.y, span.y) : span.x + vec2(first, last);
 }
@@ -447,29 +455,38 @@ CloudMarch marchCloudsSegment(vec3 ro, vec3 rd, vec3 sun, float jitter, int firs
                               vec3 light, float transmittance) {
     CloudMarch m = CloudMarch(light, transmittance, 0.0, -1.0, -1.0, 0.0, 0.0);
     vec2 span = raySlabInterval(ro, rd, CLOUD_BOTTOM, CLOUD_TOP, MAX_DISTANCE);
+    VOLUME_INSPECT_BEGIN(span, MAX_DISTANCE, MIN_TRANSMITTANCE, transmittance);
     if (span.x >= span.y || transmittance <= 0.0) return m;
+    VOLUME_INSPECT_STEPS(total);
     m = marchCloudsFixed(ro, rd, sun, jitter, span, sceneClouds(), cloudRay(rd, sun), first,
                          min(first + count, total), total, m);
+    VOLUME_INSPECT_FINISH(first + count < total, span.x + volumeStep(min(first + count, total), total, 0.0, span.y - span.x, float(STEP_GROWTH)).x, m.transmittance, m.opticalDepth, m.stepsTaken, m.lightTaps, cloudCoarseSamples);
     return m;
 }
 
 CloudMarch marchClouds(vec3 ro, vec3 rd, vec3 sun, float jitter) {
     CloudLayer layer = sceneClouds();
     vec2 span = raySlabInterval(ro, rd, CLOUD_BOTTOM, CLOUD_TOP, MAX_DISTANCE);
+    VOLUME_INSPECT_BEGIN(span, MAX_DISTANCE, MIN_TRANSMITTANCE, 1.0);
     if (span.x >= span.y) return CloudMarch(vec3(0.0), 1.0, 0.0, 1.0, 1.0, 0.0, 0.0);
     CloudMarch m = CloudMarch(vec3(0.0), 1.0, 0.0, -1.0, -1.0, 0.0, 0.0);
 #if CLOUD_SKIP
+    VOLUME_INSPECT_STEPS(CLOUD_STEPS);
     m = marchCloudsSkipping(ro, rd, sun, jitter, span, layer, cloudRay(rd, sun));
+    VOLUME_INSPECT_FINISH(false, span.y, m.transmittance, m.opticalDepth, m.stepsTaken, m.lightTaps, cloudCoarseSamples);
 #else
 #if CLOUD_TWO_LEVEL
     span = cloudCoarseSpan(ro, rd, span, layer);
+    VOLUME_INSPECT_PART(span);
     if (span.x >= span.y) return CloudMarch(vec3(0.0), 1.0, 0.0, 1.0, 1.0, 0.0, 0.0);
     int total = cloudFineSteps(span.y - span.x);
 #else
     int total = CLOUD_STEPS;
 #endif
+    VOLUME_INSPECT_STEPS(total);
     m = marchCloudsFixed(ro, rd, sun, jitter, span, layer, cloudRay(rd, sun), CLOUD_STEP_FIRST,
                          min(CLOUD_STEP_FIRST + CLOUD_STEP_COUNT, total), total, m);
+    VOLUME_INSPECT_FINISH(CLOUD_STEP_FIRST + CLOUD_STEP_COUNT < total, span.x + volumeStep(min(CLOUD_STEP_FIRST + CLOUD_STEP_COUNT, total), total, 0.0, span.y - span.x, float(STEP_GROWTH)).x, m.transmittance, m.opticalDepth, m.stepsTaken, m.lightTaps, cloudCoarseSamples);
 #endif
     if (m.tThird < 0.0) m.tThird = m.transmittance;
     if (m.tTwoThirds < 0.0) m.tTwoThirds = m.transmittance;

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ..inspect.volume import VolumeInspection
 from .options import add_shader_options, finite_float
 from .views import warn_defines
 
@@ -27,9 +28,14 @@ def inspect_command(args) -> int:
         pixel = (args.pixel[0], args.pixel[1])
         result = inspect_ray(session, args.shader, pixel, settings, args.defines, args.include_dirs)
     if args.output is not None:
-        from ..inspect.plot import plot_inspection
+        if isinstance(result, VolumeInspection):
+            from ..inspect.volume_plot import plot_volume_inspection
 
-        plot_inspection(result, args.output)
+            plot_volume_inspection(result, args.output)
+        else:
+            from ..inspect.plot import plot_inspection
+
+            plot_inspection(result, args.output)
     if args.json:
         print(json.dumps(result.to_json(), indent=1))
     else:
@@ -40,6 +46,8 @@ def inspect_command(args) -> int:
 
 
 def _summary(r) -> str:
+    if isinstance(r, VolumeInspection):
+        return _volume_summary(r)
     lines = [
         f"{r.shader}: pixel ({r.pixel[0]}, {r.pixel[1]}) of {r.size[0]}x{r.size[1]} (PNG row {r.png_row}), "
         f"{r.marcher} marcher: {r.end} at t = {r.t:.9g} after {len(r.steps)} steps, "
@@ -48,6 +56,21 @@ def _summary(r) -> str:
     ]
     for k, s in enumerate(r.steps + r.bisection):
         lines.append(f"{k:5} {s.t:14.9g} {s.d:14.9g} {s.threshold:12.4g}  {s.test}")
+    return "\n".join(lines)
+
+
+def _volume_summary(r) -> str:
+    where = "" if r.pass_name == "Image" else f", {r.pass_name}'s march"
+    lines = [
+        f"{r.shader}: pixel ({r.pixel[0]}, {r.pixel[1]}) of {r.size[0]}x{r.size[1]} "
+        f"(PNG row {r.png_row}){where}, volume march: {r.end} at t = {r.t:.9g} after {r.step_count} "
+        f"steps, transmittance {r.transmittance:.6g}, "
+        f"{r.evaluations} density evaluations ({r.light_taps} light taps, {r.coarse_samples} coarse)",
+        f"{'k':>5} {'kind':>7} {'i':>4} {'t':>12} {'dt':>12} {'sigma_t':>12} {'T after':>12}",
+    ]
+    for k, s in enumerate(r.steps):
+        numbers = f"{s.t:12.7g} {s.dt:12.6g} {s.sigma_t:12.6g} {s.transmittance:12.6g}"
+        lines.append(f"{k:5} {s.kind:>7} {s.index:4} {numbers}")
     return "\n".join(lines)
 
 

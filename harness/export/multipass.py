@@ -16,6 +16,7 @@ import re
 from ..graph.passes import PassGraph
 from ..preprocess import Source
 from ..shadertoy import PROLOGUE
+from .shader import remove_calls
 from .site_json import Tab
 
 # The site's uniforms. wgpu-shadertoy declares them as globals that its own main() assigns after
@@ -23,6 +24,31 @@ from .site_json import Tab
 # assignment into `16.0 = input.si_time;`, which its translator rejects. The site's main() reads
 # none of them, so an `#undef` at the end of a pass that defines one changes nothing there.
 UNIFORMS = re.findall(r"^uniform\s+\w+\s+(\w+)", PROLOGUE, re.M)
+
+_INSPECT_BLOCK = re.compile(
+    r"^[ \t]*#[ \t]*ifdef[ \t]+RAY_INSPECT\b.*?^[ \t]*#[ \t]*endif\b[^\n]*\n(?:[ \t]*\n)?", re.M | re.S
+)
+_NULL_HOOK = re.compile(r"^[ \t]*#[ \t]*define[ \t]+(\w+)\([^)]*\)[ \t]*$", re.M)
+
+
+def without_inspector(text: str) -> str:
+    """`text` without the ray inspector's instrumentation, as a single file's export leaves it
+    out: each `#ifdef RAY_INSPECT` block (the recording code, and under `#else` its hooks defined
+    as nothing; such blocks hold no nested `#endif`, and a blank line after one goes with it)
+    and the lines that only call those hooks."""
+    blocks = _INSPECT_BLOCK.findall(text)
+    hooks = [name for block in blocks for name in _NULL_HOOK.findall(block)]
+    if not hooks:
+        return text
+    text = _INSPECT_BLOCK.sub("", text)
+    lines = []
+    for line in text.split("\n"):
+        kept = line
+        for name in hooks:
+            kept = remove_calls(kept, name)
+        if kept.strip() or not line.strip():  # a line that held only a removed call goes
+            lines.append(kept)
+    return "\n".join(lines)
 
 
 def undef_uniform_macros(text: str) -> str:
@@ -54,8 +80,8 @@ def graph_tabs(graph: PassGraph) -> list[Tab]:
     for p in graph.passes:
         lines = p.program.source.text.split("\n")
         n = common_length(p.program.source)
-        common = "\n".join(lines[:n]) + "\n" if n else ""
-        code = "\n".join(lines[n:]) + "\n" + undef_uniform_macros("\n".join(lines))
+        common = without_inspector("\n".join(lines[:n]) + "\n") if n else ""
+        code = without_inspector("\n".join(lines[n:])) + "\n" + undef_uniform_macros("\n".join(lines))
         tabs.append(Tab(p.name if p.output else "Image", code, p.channels, p.output))
     if common:
         tabs.append(Tab("Common", common))

@@ -123,7 +123,7 @@ class _Exporter:
 
     def strip_null_macros(self, code: str) -> str:
         for name in self.null_macros:
-            code = _remove_calls(code, name)
+            code = remove_calls(code, name)
         return code
 
     def write_body(self, indices: list[int], out: Lines, headed: set[str], first_file: str | None) -> None:
@@ -148,7 +148,7 @@ class _Exporter:
             self.decl_lines(decl, out)
 
 
-def _remove_calls(code: str, name: str) -> str:
+def remove_calls(code: str, name: str) -> str:
     """Remove every `name(...)` (balanced parentheses) and a `;` right after it."""
     if name not in code:  # most lines name no hook: skip the scan (a third of a book build's exports)
         return code

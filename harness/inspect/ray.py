@@ -19,7 +19,9 @@ from ..graph.multipass import load_graph
 from ..graph.passes import Pass, PassGraph
 from ..render import FrameSettings
 from ..session import Session
-from .strip import DEFAULT_SLOTS, HEADER_SLOTS, inspect_defines, inspect_program
+from .strip import DEFAULT_SLOTS, DEFINE, HEADER_SLOTS, inspect_defines, inspect_program
+from .volume import DEFINE_TEXT as VOLUME_TEXT
+from .volume import VolumeInspection
 
 # common/march.glsl's MARCHER_* values (5: common/segment.glsl's segment tracing), and its
 # MARCH_HIT / MARCH_DISTANCE_CAP / MARCH_STEP_CAP.
@@ -144,9 +146,11 @@ def inspect_ray(
     defines: Mapping[str, object] | None = None,
     include_dirs: list[str | Path] | None = None,
     page: int = DEFAULT_SLOTS,
-) -> RayInspection:
+) -> RayInspection | VolumeInspection:
     """Render the strip for `pixel` (fragCoord, row 0 at the bottom) of `shader` at `settings`
-    (its size is the canvas the pixel belongs to) and read the march back."""
+    (its size is the canvas the pixel belongs to) and read the march back. A shader whose view
+    march is common/volume.glsl's (chapter 07's clouds) gives a VolumeInspection
+    (harness.inspect.volume_strip)."""
     width, height = settings.width, settings.height
     x, y = pixel
     if not (0 <= x < width and 0 <= y < height):
@@ -157,6 +161,10 @@ def inspect_ray(
     if slots <= HEADER_SLOTS:
         raise UsageError(f"--size {width} {height}: too small to hold the inspector's strip (needs 4 pixels)")
     user = Defines.from_mapping(defines)
+    if volume_marching(load_graph(shader, user | {DEFINE: "1"}, include_dirs)):
+        from .volume_strip import inspect_volume
+
+        return inspect_volume(session, shader, pixel, settings, user, include_dirs, slots)
     header: np.ndarray | None = None
     samples: list[np.ndarray] = []
     first, truncated = 0, False
@@ -174,6 +182,13 @@ def inspect_ray(
             truncated = True
             break
     return _decode(str(shader), pixel, settings, header, np.concatenate(samples), truncated)
+
+
+def volume_marching(graph: PassGraph) -> bool:
+    """Whether a pass of `graph` (loaded with RAY_INSPECT) holds a recording volume march and
+    none a recording surface march."""
+    texts = [p.program.source.text for p in graph.passes]
+    return any(VOLUME_TEXT in t for t in texts) and not any("rayInspectSample" in t for t in texts)
 
 
 def _render_strip(

@@ -66,14 +66,16 @@ def inspect_defines(pixel: tuple[int, int], first: int, slots: int) -> dict[str,
     }
 
 
-def inspect_program(source: Source) -> Program:
+def inspect_program(source: Source, footer: str = FOOTER) -> Program:
     """The site's prologue, the shader (preprocessed with the defines above) and the strip's
-    main(). Refuses, with one line, a shader whose marches the library does not record."""
+    main() (`footer`: this one for a surface march, harness.inspect.volume's for a volume march).
+    Refuses, with one line, a shader whose marches the library does not record."""
     check_main_image(source)
-    if not inspectable(source):
+    if footer == FOOTER and not inspectable(source):
         raise ShaderError(
             f"{source.main_path}: nothing to inspect: the shader does not march with the library's "
-            'marchers (#include "common/march.glsl" and call march(), sphereTrace(), ...)'
+            'marchers (#include "common/march.glsl" and call march(), sphereTrace(), ...) or '
+            "common/volume.glsl's instrumented view march (chapter 07)"
         )
     first = PROLOGUE.count("\n") + 1
-    return Program(PROLOGUE + source.text + "\n" + FOOTER, source, first)
+    return Program(PROLOGUE + source.text + "\n" + footer, source, first)
