@@ -174,8 +174,8 @@ def test_no_march_is_a_one_line_error(session):
         inspect_ray(session, CH02, (1, 1), SIZE, {"VIEW": "5"})  # Figure 2 is drawn in 2D
     with pytest.raises(UsageError, match="outside the 160x90 canvas"):
         inspect_ray(session, CH02, (160, 0), SIZE)
-    with pytest.raises(ShaderError, match="does not march with the library"):
-        inspect_ray(session, str(REPO_ROOT / "shaders/09_temporal_clouds"), (1, 1), SIZE)
+    with pytest.raises(ShaderError, match="does not march with the library"):  # no pass marches
+        inspect_ray(session, str(REPO_ROOT / "tests/data/multipass/counter"), (1, 1), SIZE)
 
 
 @pytest.mark.slow

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from harness.cli.main import main as cli_main
+from harness.defines import Defines
 from harness.inspect import inspect_ray
 from harness.paths import REPO_ROOT
 from harness.render import FrameSettings
@@ -109,3 +110,25 @@ def test_cli_json_and_plot(tmp_path, capsys):
     assert out["kind"] == "volume" and out["end"] == "opaque" and out["pass"] == "Image"
     assert {"t", "dt", "sigma_t", "transmittance", "optical_depth", "light_taps"} <= set(out["steps"][-1])
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_pages_offer_the_volume_inspector_where_the_clouds_march():
+    """The book and the gallery: chapter 07's sky figures carry a volume patch (and the strip's
+    main() for it), its plots none; `raymarch serve` builds chapter 07 with the volume strip."""
+    from harness.manifest import load_manifest
+    from harness.web.gallery import gallery_entries
+    from harness.web.inspect_page import inspect_patch
+    from harness.web.serve import build
+
+    figures = {f.name: f for f in load_manifest()}
+    sky, plot = gallery_entries(
+        [figures["ch07-energy-conserving-integration"], figures["ch07-noise-octaves"]]
+    )
+    assert sky.inspect_kind == "volume" and sky.inspect_patch and not plot.inspect_patch
+    assert any("VOLUME_INSPECT_STEP(1," in h["insert"] for h in sky.inspect_patch)  # the hooks back
+    assert inspect_patch(sky.code, sky.code) == []
+    data = sky.as_json()
+    assert data["inspect"] == f"inspect/{sky.name}.js" and "inspect" not in plot.as_json()
+    served = build(REPO_ROOT / "shaders/07_volumetric_clouds.glsl", Defines(), None, 1)[0].as_json()
+    assert served["inspectKind"] == "volume" and "volumeInspectIndex" in served["inspectFooter"]
+    assert "volumeInspectSample" in served["inspect"]

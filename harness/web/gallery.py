@@ -35,7 +35,7 @@ from ..manifest import Figure, select_figures
 from .assets import inline_script, json_script, page, runner_script, static_text
 from .codemirror import FOLDER as CODEMIRROR_FOLDER
 from .codemirror import copy_codemirror, editor_assets
-from .inspect_page import figure_inspect_patch, figure_marches, inspect_data_script, inspect_footer
+from .inspect_page import figure_inspect, figure_marches, inspect_data_script, inspect_footer
 from .multipass_page import MultipassPage, multipass_page
 
 SCRUB_SECONDS = 30.0
@@ -57,6 +57,7 @@ class GalleryEntry:
     multipass: MultipassPage | None = None  # a multipass figure: its JSON export instead of `code`
     # the ray inspector's patch of `code` (harness.web.inspect_page), empty if it does not march
     inspect_patch: list[dict] = field(default_factory=list)
+    inspect_kind: str = "surface"  # what the march records: "surface" or "volume" (inspect_kind)
 
     @property
     def all_code(self) -> str:
@@ -129,7 +130,9 @@ def gallery_entries(figures: list[Figure], size: tuple[int, int] | None = None) 
                 fig.name, fig.caption, export.command, export.image, w, h, fig.time, export.knobs, golden
             )
             if figure_marches(export.image):
-                entry.inspect_patch = figure_inspect_patch(fig.shader_path, fig.defines, export.image)
+                entry.inspect_patch, entry.inspect_kind = figure_inspect(
+                    fig.shader_path, fig.defines, export.image
+                )
         entries.append(entry)
     return entries
 
@@ -229,14 +232,21 @@ def write_gallery(out_dir: Path, only: list[str] | None = None, size: tuple[int,
 
 
 # The page scripts of the live figures, after the runner: the figures, then the ray inspector.
-FIGURE_SCRIPTS = ("figures.js", "ray_inspector.js", "ray_panel.js", "figure_inspect.js")
+FIGURE_SCRIPTS = (
+    "figures.js",
+    "ray_inspector.js",
+    "volume_inspector.js",
+    "volume_panel.js",
+    "ray_panel.js",
+    "figure_inspect.js",
+)
 
 
 def write_inspect_scripts(folder: Path, entries: list[GalleryEntry]) -> None:
     """Each inspectable figure's inspector source as the script its first click loads."""
     for e in entries:
         if e.inspect_patch:
-            script = inspect_data_script(e.name, e.inspect_patch)
+            script = inspect_data_script(e.name, e.inspect_patch, e.inspect_kind)
             write_text_atomic(ensure_folder(folder) / f"{e.name}.js", script)
 
 

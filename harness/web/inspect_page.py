@@ -24,28 +24,40 @@ from ..defines import Defines
 from ..errors import ShaderError
 from ..export import export_shader
 from ..glsl.lines import strip_comments
-from ..inspect.strip import DEFINE, FOOTER, inspectable
+from ..inspect.strip import DEFINE, FOOTER
+from ..inspect.volume import DEFINE_TEXT as VOLUME_TEXT
+from ..inspect.volume import FOOTER as VOLUME_FOOTER
 from ..preprocess import preprocess_file
 from .assets import static_text
 
 
 def inspector_script() -> str:
-    """static/ray_inspector.js (load it after the runner, harness.web.assets.runner_script);
-    `new RayInspector(runner, footer)` takes the strip's main(), `inspect_footer()`, from the
-    page's data."""
-    return static_text("ray_inspector.js")
+    """static/ray_inspector.js and static/volume_inspector.js (load them after the runner,
+    harness.web.assets.runner_script); `new RayInspector(runner, footer)` (a surface march) or
+    `new VolumeInspector(runner, footer)` (a volume march) takes the strip's main(),
+    `inspect_footer(kind)`, from the page's data."""
+    return static_text("ray_inspector.js") + "\n" + static_text("volume_inspector.js")
 
 
 def panel_script() -> str:
     """inspector_script() and static/ray_panel.js: `attachRayPanel(runner, canvas, panel, code,
     footer, [w, h], getUniforms)` makes clicks on a figure's canvas draw the clicked pixel's march
     into `panel`."""
-    return inspector_script() + "\n" + static_text("ray_panel.js")
+    return inspector_script() + "\n" + static_text("volume_panel.js") + "\n" + static_text("ray_panel.js")
 
 
-def inspect_footer() -> str:
-    """The strip's main() a page compiles the inspect source with (page data, not script text)."""
-    return FOOTER
+def inspect_footer(kind: str = "surface") -> str:
+    """The strip's main() a page compiles the inspect source with (page data, not script text):
+    a surface march's (harness.inspect.strip) or a volume march's (harness.inspect.volume)."""
+    return VOLUME_FOOTER if kind == "volume" else FOOTER
+
+
+def inspect_kind(text: str) -> str:
+    """What a text preprocessed or exported with RAY_INSPECT records: "surface" (the marchers of
+    common/march.glsl), "volume" (common/volume.glsl's view march), or "" (nothing)."""
+    if "rayInspectSample" in text:
+        return "surface"
+    return "volume" if VOLUME_TEXT in text else ""
 
 
 def inspect_source(
@@ -56,27 +68,36 @@ def inspect_source(
     """The text a page compiles with the strip's main(): the shader preprocessed with its defines
     and RAY_INSPECT (the prologue and main() are the runner's and the footer's)."""
     source = preprocess_file(shader, include_dirs, Defines.from_mapping(defines) | {DEFINE: "1"})
-    if not inspectable(source):
+    if not inspect_kind(source.text):
         raise ShaderError(f"{source.main_path}: nothing to inspect: it does not march with common/march.glsl")
     return source.text
 
 
-_MARCHES = re.compile(r"\bMarchResult\b")
+_MARCHES = re.compile(r"\bMarchResult\b|\braySlabInterval\b")
 
 
 def figure_marches(export_code: str) -> bool:
-    """Whether a figure's export marches with the library's marchers (the export keeps only the
-    code its view runs: a 2D view has no MarchResult)."""
+    """Whether a figure's export marches with the library's marchers or through a cloud layer
+    (the export keeps only the code its view runs: a 2D view has no MarchResult, a plot of
+    chapter 07 no slab interval)."""
     return _MARCHES.search(strip_comments(export_code)) is not None
 
 
 def figure_inspect_patch(shader: str | Path, defines: Mapping[str, object], export_code: str) -> list[dict]:
     """The patch that turns a live figure's export (`export_code`, exported with `defines`) into
     the inspector's variant of it: the same export with RAY_INSPECT defined."""
+    return figure_inspect(shader, defines, export_code)[0]
+
+
+def figure_inspect(
+    shader: str | Path, defines: Mapping[str, object], export_code: str
+) -> tuple[list[dict], str]:
+    """The patch of figure_inspect_patch and what the figure's march records (inspect_kind)."""
     instrumented = export_shader(shader, Defines.from_mapping(defines) | {DEFINE: "1"}).image
-    if "rayInspectSample" not in instrumented:
+    kind = inspect_kind(instrumented)
+    if not kind:
         raise ShaderError(f"{shader}: nothing to inspect: it does not march with common/march.glsl")
-    return inspect_patch(export_code, instrumented)
+    return inspect_patch(export_code, instrumented), kind
 
 
 def inspect_patch(plain: str, instrumented: str) -> list[dict]:
@@ -117,7 +138,11 @@ def _unique_context(lines: list[str], at: int) -> list[str]:
     return before
 
 
-def inspect_data_script(name: str, patch: list[dict]) -> str:
+def inspect_data_script(name: str, patch: list[dict], kind: str = "surface") -> str:
     """The script a page loads on the first click on figure `name` (static/figure_inspect.js):
-    a call of stInspectLoaded with the figure's inspect patch as JSON."""
-    return f"stInspectLoaded({json.dumps(name)}, {json.dumps({'patch': patch})});\n"
+    a call of stInspectLoaded with the figure's inspect patch as JSON, and for a volume march
+    its kind and the strip's main() it compiles with (the page's inspectFooter is a surface's)."""
+    data: dict[str, object] = {"patch": patch}
+    if kind == "volume":
+        data |= {"kind": kind, "footer": inspect_footer(kind)}
+    return f"stInspectLoaded({json.dumps(name)}, {json.dumps(data)});\n"

@@ -31,10 +31,9 @@ from ..export import export_folder_json, export_source
 from ..files import file_stamps
 from ..graph.shader_folder import is_shader_folder, load_folder
 from ..inspect.strip import DEFINE as INSPECT_DEFINE
-from ..inspect.strip import FOOTER as INSPECT_FOOTER
-from ..inspect.strip import inspectable
 from ..preprocess import preprocess_file
 from ..shadertoy import PROLOGUE
+from .inspect_page import inspect_footer, inspect_kind
 from .multipass_page import MultipassPage, multipass_page
 from .serve_page import page_html
 
@@ -52,6 +51,7 @@ class Build:
     error: str = ""
     multipass: MultipassPage | None = None
     inspect: str = ""  # the shader preprocessed with RAY_INSPECT, for the ray panel ("" if it does not march)
+    inspect_kind: str = "surface"  # what it records: "surface" or "volume" (harness.web.inspect_page)
     # glslangValidator's word on the export, for the terminal (the page shows WebGL's own): so a
     # compile error is seen where the command runs too; "" when it compiles or glslang is absent.
     compile_log: str = ""
@@ -65,7 +65,8 @@ class Build:
             "prologueLines": PROLOGUE.count("\n"),
             "error": self.error,
             "inspect": self.inspect,
-            "inspectFooter": INSPECT_FOOTER if self.inspect else "",
+            "inspectFooter": inspect_footer(self.inspect_kind) if self.inspect else "",
+            "inspectKind": self.inspect_kind if self.inspect else "",
         }
         if self.multipass:
             out |= {"shader": self.multipass.shader, "header": self.multipass.header}
@@ -105,8 +106,10 @@ def build(
     knobs = [{"name": k.name, "value": k.value, "isInt": k.is_int} for k in export.knobs if k.numeric]
     origins = [str(o) if o else None for o in export.image_origins]
     marching = preprocess_file(shader, include_dirs, defines | {INSPECT_DEFINE: "1"})
-    inspect = marching.text if inspectable(marching) else ""
-    build = Build(version, export.image, knobs, origins, inspect=inspect, compile_log=_compile_log(export))
+    kind = inspect_kind(marching.text)
+    inspect = marching.text if kind else ""
+    build = Build(version, export.image, knobs, origins, inspect=inspect, inspect_kind=kind or "surface",
+                  compile_log=_compile_log(export))  # fmt: skip
     return build, source.paths
 
 

@@ -14,7 +14,7 @@
 //
 // For tests: the panel is NAME--rays; window.stInspectState[NAME] is 'loading', 'compiling',
 // 'shown' or the error.
-/* global stFigures, RayInspector, rayPanelShow */
+/* global stFigures, RayInspector, VolumeInspector, rayPanelShow */
 /* exported stInspectLoaded */
 'use strict';
 
@@ -100,7 +100,9 @@ function stInspectLoaded(name, data) {
         panel.hidden = false;
         panel.textContent = 'compiling the inspector...';
         await nextTask();  // let the page show that before the compile blocks it
-        const inspector = new RayInspector(stFigures.runner, footer);
+        // A volume march (chapter 07's clouds) has its own strip, which its script carries.
+        const Inspector = source.kind === 'volume' ? VolumeInspector : RayInspector;
+        const inspector = new Inspector(stFigures.runner, source.footer || footer);
         const r = inspector.compile(knobs + instrument(code, source.patch));
         if (r.error) throw new Error(r.error);
         if (p) stFigures.runner.gl.deleteProgram(p.inspector.program);

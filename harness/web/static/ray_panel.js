@@ -3,7 +3,7 @@
 // ray with its circle of radius |d|, the step to the next one, and the test that ended the march;
 // below it, |d| and the hit threshold at every evaluation (a log scale). Needs RayInspector
 // (ray_inspector.js). Plain SVG, no library.
-/* global RayInspector */
+/* global RayInspector, volumePanelSvg, volumePanelCaption */
 'use strict';
 
 const RAY_PANEL_COLOURS = {
@@ -84,7 +84,10 @@ function rayPanelCaption(r) {
 // Draw march `r` into `panel` (its JSON stays in panel.dataset.march) and show it.
 function rayPanelShow(panel, r) {
   panel.dataset.march = JSON.stringify(r);
-  panel.innerHTML = `<div class="ray-panel-caption">${rayPanelEscape(rayPanelCaption(r))}</div>` + rayPanelSvg(r);
+  const volume = r.kind === 'volume' && !r.error; // a volume march (volume_panel.js)
+  const caption = volume ? volumePanelCaption(r) : rayPanelCaption(r);
+  const svg = volume ? volumePanelSvg(r) : rayPanelSvg(r);
+  panel.innerHTML = `<div class="ray-panel-caption">${rayPanelEscape(caption)}</div>` + svg;
   panel.hidden = false;
 }
 

@@ -9,7 +9,7 @@
 // in the ray panel (ray_panel.js, docs/inspect.md), for the frame on screen and the knobs set.
 // For tests: window.serveState = {version, drawnVersion, error, frames} and
 // window.servePixel(x, y) (RGBA bytes, y from the bottom, as gl.readPixels).
-/* global ShadertoyGL, ShadertoyGraph, stImageGraph, stParseShadertoy, RayInspector, rayPanelShow */
+/* global ShadertoyGL, ShadertoyGraph, stImageGraph, stParseShadertoy, RayInspector, VolumeInspector, rayPanelShow */
 'use strict';
 
 (() => {
@@ -72,7 +72,8 @@
     if (inspector) runner.gl.deleteProgram(inspector.program);
     inspector = null;
     if (!build.inspect || build.shader || !runner.floatTarget) return;
-    const next = new RayInspector(runner, build.inspectFooter);
+    const Inspector = build.inspectKind === 'volume' ? VolumeInspector : RayInspector;
+    const next = new Inspector(runner, build.inspectFooter);
     if (!next.compile(knobLines + build.inspect).error) inspector = next;
   }
   function knobControls() {
