@@ -26,14 +26,13 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 from ..defines import NO_DEFINES, Defines
-from ..errors import HarnessError
+from ..errors import HarnessError, ShaderError
 from ..export import export_folder_json, export_source
 from ..files import file_stamps
 from ..graph.shader_folder import is_shader_folder, load_folder
-from ..inspect.strip import DEFINE as INSPECT_DEFINE
 from ..preprocess import preprocess_file
 from ..shadertoy import PROLOGUE
-from .inspect_page import inspect_footer, inspect_kind
+from .inspect_page import inspect_footer, inspect_kind, inspect_source
 from .multipass_page import MultipassPage, multipass_page
 from .serve_page import page_html
 
@@ -105,9 +104,11 @@ def build(
         return Build(version, error=str(exc)), source.paths
     knobs = [{"name": k.name, "value": k.value, "isInt": k.is_int} for k in export.knobs if k.numeric]
     origins = [str(o) if o else None for o in export.image_origins]
-    marching = preprocess_file(shader, include_dirs, defines | {INSPECT_DEFINE: "1"})
-    kind = inspect_kind(marching.text)
-    inspect = marching.text if kind else ""
+    try:
+        inspect = inspect_source(shader, defines, include_dirs)
+    except ShaderError:  # nothing the library's marchers record: no ray panel
+        inspect = ""
+    kind = inspect_kind(inspect)
     build = Build(version, export.image, knobs, origins, inspect=inspect, inspect_kind=kind or "surface",
                   compile_log=_compile_log(export))  # fmt: skip
     return build, source.paths
