@@ -214,8 +214,9 @@ def test_only_figures_that_read_imouse_offer_a_drag_and_only_marched_ones_a_clic
 
     assert hint("fig-04-unlit-sphere") == "drag to orbit; click a pixel to see its ray"
     assert hint("fig-02-fixed-step-and-sphere-tracing") == "drag to move the ray"  # 2D: nothing marches
-    # the temporal clouds (multipass) turn their view; their volume march is no library march
-    assert hint("ch04-temporal-clouds") == "drag to look around"
+    # the temporal clouds (multipass) turn their view, and their Buffer A's volume march is inspected
+    assert hint("ch04-temporal-clouds") == "drag to look around; click a pixel to see its ray"
+    assert hint("ch07-noise-octaves") == ""  # a plot of chapter 07: no march, no drag
     assert hint("ch01-traced-spheres") == "drag to orbit"  # Code 1 orbits inline; it marches nothing
     assert hint("fig-06-plain-colored-circle") == "" and "mouse" not in data["fig-06-plain-colored-circle"]
     for name, fig in data.items():
@@ -223,7 +224,11 @@ def test_only_figures_that_read_imouse_offer_a_drag_and_only_marched_ones_a_clic
         assert ("inspect" in fig) == ("click" in hint(name)), name
         if "inspect" in fig:
             script = read(book / fig["inspect"])
-            assert script.startswith(f'stInspectLoaded("{name}", ') and "rayInspectSample" in script
+            assert script.startswith(f'stInspectLoaded("{name}", ')
+            assert ("volumeInspectSample" in script) == name.startswith(
+                ("ch04-temporal", "fig-01", "ch07")
+            ), name
+            assert "rayInspectSample" in script or "volumeInspectSample" in script
 
 
 def test_the_book_command(tmp_path, capsys):

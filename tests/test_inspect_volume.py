@@ -129,6 +129,9 @@ def test_the_pages_offer_the_volume_inspector_where_the_clouds_march():
     assert inspect_patch(sky.code, sky.code) == []
     data = sky.as_json()
     assert data["inspect"] == f"inspect/{sky.name}.js" and "inspect" not in plot.as_json()
+    (temporal,) = gallery_entries([figures["ch04-temporal-clouds"]])
+    assert (temporal.inspect_kind, temporal.inspect_pass) == ("volume", "Buffer A")
+    assert temporal.inspect_patch[0] == {"after": [], "insert": "#define RAY_INSPECT 1"}
     served = build(REPO_ROOT / "shaders/07_volumetric_clouds.glsl", Defines(), None, 1)[0].as_json()
     assert served["inspectKind"] == "volume" and "volumeInspectIndex" in served["inspectFooter"]
     assert "volumeInspectSample" in served["inspect"]

@@ -74,14 +74,17 @@ def _root(source: Source, path: str) -> str:
     return chain[-1].path if chain else path
 
 
-def graph_tabs(graph: PassGraph) -> list[Tab]:
-    """The site's tabs of `graph`: its passes in the order the site runs them, then Common."""
+def graph_tabs(graph: PassGraph, keep_inspector: bool = False) -> list[Tab]:
+    """The site's tabs of `graph`: its passes in the order the site runs them, then Common.
+    `keep_inspector` leaves the ray inspector's instrumentation in (a page's inspect patch is the
+    difference)."""
+    strip = (lambda text: text) if keep_inspector else without_inspector
     tabs, common = [], ""
     for p in graph.passes:
         lines = p.program.source.text.split("\n")
         n = common_length(p.program.source)
-        common = without_inspector("\n".join(lines[:n]) + "\n") if n else ""
-        code = without_inspector("\n".join(lines[n:])) + "\n" + undef_uniform_macros("\n".join(lines))
+        common = strip("\n".join(lines[:n]) + "\n") if n else ""
+        code = strip("\n".join(lines[n:])) + "\n" + undef_uniform_macros("\n".join(lines))
         tabs.append(Tab(p.name if p.output else "Image", code, p.channels, p.output))
     if common:
         tabs.append(Tab("Common", common))

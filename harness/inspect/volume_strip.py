@@ -10,6 +10,7 @@ tried in the order the site runs them; the first whose strip recorded a march is
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,7 @@ import numpy as np
 from ..defines import Defines
 from ..errors import ShaderError, UsageError
 from ..graph.multipass import load_graph
-from ..graph.passes import BUFFERS, Channel, Pass, PassGraph, Sampler, single_pass
+from ..graph.passes import BUFFERS, DEFAULT_FPS, Channel, Pass, PassGraph, Sampler, single_pass
 from ..preprocess import preprocess_string
 from ..render import FrameSettings
 from ..session import Session
@@ -96,6 +97,8 @@ def inspect_volume(
             first += per_page
         truncated = 2 * volume.record_count(header) > MAX_HALVES
         name = probe.passes[index].name
+        if probe.fixed_step:  # a multipass shader runs at iTime = frame / fps
+            settings = replace(settings, time=settings.frame / DEFAULT_FPS)
         result = volume.decode(
             shader, pixel, settings, name, header, np.concatenate(halves)[:needed], truncated
         )

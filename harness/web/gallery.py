@@ -35,7 +35,13 @@ from ..manifest import Figure, select_figures
 from .assets import inline_script, json_script, page, runner_script, static_text
 from .codemirror import FOLDER as CODEMIRROR_FOLDER
 from .codemirror import copy_codemirror, editor_assets
-from .inspect_page import figure_inspect, figure_marches, inspect_data_script, inspect_footer
+from .inspect_page import (
+    figure_inspect,
+    figure_marches,
+    inspect_data_script,
+    inspect_footer,
+    multipass_inspect,
+)
 from .multipass_page import MultipassPage, multipass_page
 
 SCRUB_SECONDS = 30.0
@@ -58,6 +64,7 @@ class GalleryEntry:
     # the ray inspector's patch of `code` (harness.web.inspect_page), empty if it does not march
     inspect_patch: list[dict] = field(default_factory=list)
     inspect_kind: str = "surface"  # what the march records: "surface" or "volume" (inspect_kind)
+    inspect_pass: str = ""  # a multipass figure: the pass inspected (its channels, its code)
 
     @property
     def all_code(self) -> str:
@@ -114,9 +121,8 @@ def gallery_entries(figures: list[Figure], size: tuple[int, int] | None = None) 
         w, h = size or fig.golden_size
         golden = f"golden/{fig.name}.png" if fig.golden_path.is_file() else None
         if fig.multipass:
-            # No inspector: the page's strip runs one pass, and the one multipass chapter's Image
-            # marches nothing (its Buffer A marches a volume with a loop of its own, which records
-            # nothing), so no "click a pixel" hint either.
+            # The page's strip runs one pass: the one that marches (the temporal clouds' Buffer
+            # A), with that pass's channels as the chain left them (harness.web.inspect_page).
             page = multipass_page(
                 export_folder_json(fig.shader_path, Defines.from_mapping(fig.defines)), fig.defines
             )
@@ -124,6 +130,9 @@ def gallery_entries(figures: list[Figure], size: tuple[int, int] | None = None) 
             command = " ".join(["raymarch export", fig.shader, *defs])
             entry = GalleryEntry(fig.name, fig.caption, command, "", w, h, fig.time, page.knobs, golden,
                                  fig.frame, page)  # fmt: skip
+            found = multipass_inspect(fig.shader_path, fig.defines, page.shader["Shader"]["renderpass"])
+            if found:
+                entry.inspect_patch, entry.inspect_kind, entry.inspect_pass = found
         else:
             export = export_shader(fig.shader_path, Defines.from_mapping(fig.defines))
             entry = GalleryEntry(
@@ -246,7 +255,7 @@ def write_inspect_scripts(folder: Path, entries: list[GalleryEntry]) -> None:
     """Each inspectable figure's inspector source as the script its first click loads."""
     for e in entries:
         if e.inspect_patch:
-            script = inspect_data_script(e.name, e.inspect_patch, e.inspect_kind)
+            script = inspect_data_script(e.name, e.inspect_patch, e.inspect_kind, e.inspect_pass)
             write_text_atomic(ensure_folder(folder) / f"{e.name}.js", script)
 
 

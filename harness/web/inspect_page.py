@@ -23,12 +23,15 @@ from pathlib import Path
 from ..defines import Defines
 from ..errors import ShaderError
 from ..export import export_shader
+from ..export.multipass import graph_tabs
 from ..glsl.lines import strip_comments
+from ..graph.multipass import load_graph
 from ..inspect.strip import DEFINE, FOOTER
 from ..inspect.volume import DEFINE_TEXT as VOLUME_TEXT
 from ..inspect.volume import FOOTER as VOLUME_FOOTER
 from ..preprocess import preprocess_file
 from .assets import static_text
+from .multipass_page import _strip_header
 
 
 def inspector_script() -> str:
@@ -100,6 +103,49 @@ def figure_inspect(
     return inspect_patch(export_code, instrumented), kind
 
 
+_FUNCTION = re.compile(r"^\w[\w \t]*?\b(\w+)\s*\(")
+
+
+def _volume_marches(text: str) -> set[str]:
+    """The functions (at the top level, their heads at column 0) that begin a recorded volume
+    march: those that call the VOLUME_INSPECT_BEGIN hook."""
+    names, current = set(), ""
+    for line in text.split("\n"):
+        head = _FUNCTION.match(line)
+        if head and not line.startswith("#"):
+            current = head.group(1)
+        if "VOLUME_INSPECT_BEGIN(" in line and not line.lstrip().startswith("#"):
+            names.add(current)
+    return names
+
+
+def multipass_inspect(folder: str | Path, defines: Mapping[str, object], page_passes: list[dict]):
+    """For a multipass figure (`page_passes`: its page's renderpasses, harness.web.multipass_page):
+    (patch, "volume", the pass's name) for the first pass in the site's order whose own file
+    calls a recorded volume march (shaders/09_temporal_clouds: Buffer A), or None. The patch
+    turns that pass's page code into its code with the instrumentation and RAY_INSPECT defined."""
+    graph = load_graph(folder, Defines.from_mapping(defines))
+    tabs = {t.name: t for t in graph_tabs(graph, keep_inspector=True)}
+    lines = [f"#define {k} {v}" for k, v in defines.items()]
+    for p in graph.passes:
+        source = p.program.source
+        marches = _volume_marches(source.text)
+        own = "\n".join(
+            line
+            for line, o in zip(source.text.split("\n"), source.line_map, strict=False)
+            if o.path == source.main_path
+        )
+        if not marches or not any(re.search(rf"\b{re.escape(m)}\s*\(", strip_comments(own)) for m in marches):
+            continue
+        name = "Image" if not p.output else p.name
+        plain = next((rp["code"] for rp in page_passes if rp["name"] == name), None)
+        if plain is None:
+            continue
+        instrumented = f"#define {DEFINE} 1\n" + _strip_header(tabs[name].code, lines)
+        return inspect_patch(plain, instrumented), "volume", name
+    return None
+
+
 def inspect_patch(plain: str, instrumented: str) -> list[dict]:
     """`instrumented` as `plain` with runs of lines added: [{"after": [lines], "insert": text}],
     each run's text (comments and blank lines dropped) to go after the one place in `plain` where
@@ -138,11 +184,13 @@ def _unique_context(lines: list[str], at: int) -> list[str]:
     return before
 
 
-def inspect_data_script(name: str, patch: list[dict], kind: str = "surface") -> str:
+def inspect_data_script(name: str, patch: list[dict], kind: str = "surface", pass_name: str = "") -> str:
     """The script a page loads on the first click on figure `name` (static/figure_inspect.js):
     a call of stInspectLoaded with the figure's inspect patch as JSON, and for a volume march
     its kind and the strip's main() it compiles with (the page's inspectFooter is a surface's)."""
     data: dict[str, object] = {"patch": patch}
     if kind == "volume":
         data |= {"kind": kind, "footer": inspect_footer(kind)}
+    if pass_name:
+        data["pass"] = pass_name  # a multipass figure: the pass that marches, with its channels
     return f"stInspectLoaded({json.dumps(name)}, {json.dumps(data)});\n"

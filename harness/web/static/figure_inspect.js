@@ -87,13 +87,35 @@ function stInspectLoaded(name, data) {
     }
     return out.join('\n');
   }
+  // The uniforms and channels pass `index` of a multipass chain had at the frame on screen: the
+  // buffers that run before it this frame as they are now, its own and those after it as they
+  // were before this frame (the other of each buffer's two textures).
+  function passInputs(graph, index, base) {
+    const pass = graph.shader.passes[index], f = graph.frame;
+    const u = {...base, time: f / 60, frame: f, timeDelta: 1 / 60, frameRate: 60};
+    const channels = graph.channels(pass, graph.samplers[index], u);
+    const order = graph.shader.passes.map((q) => q.output);
+    pass.channels.forEach((ch, i) => {
+      if (ch && ch.kind === 'buffer' && order.indexOf(ch.buffer) >= index) {
+        channels.textures[i] = graph.targets[ch.buffer][1 - graph.latest[ch.buffer]][0];
+      }
+    });
+    return [u, channels];
+  }
   const nextTask = () => new Promise((r) => setTimeout(r, 0));
   async function inspect(s, pixel) {
     const name = s.e.name, panel = panelOf(s);
     try {
       state[name] = 'loading';
       const source = await load(s);
-      const knobs = stFigures.knobLines(s), code = stFigures.codeShown(s), key = knobs + code;
+      // a multipass figure: the pass that marches (source.pass), after its Common, with its channels
+      const index = source.pass ? s.graph.shader.passes.findIndex((q) => q.label === source.pass) : -1;
+      if (source.pass && index < 0) throw new Error(`the figure has no ${source.pass}`);
+      const knobs = (s.e.shader ? s.e.header : '') + stFigures.knobLines(s);
+      const common = index >= 0 && s.graph.shader.common !== null ? s.graph.shader.common + '\n' : '';
+      const code = index >= 0 ? (s.shown ? s.shown[index] : s.graph.shader.passes[index].code)
+        : stFigures.codeShown(s);
+      const key = knobs + code;
       let p = programs[name];
       if (!p || p.key !== key) {
         state[name] = 'compiling';
@@ -103,13 +125,18 @@ function stInspectLoaded(name, data) {
         // A volume march (chapter 07's clouds) has its own strip, which its script carries.
         const Inspector = source.kind === 'volume' ? VolumeInspector : RayInspector;
         const inspector = new Inspector(stFigures.runner, source.footer || footer);
-        const r = inspector.compile(knobs + instrument(code, source.patch));
+        const r = inspector.compile(knobs + common + instrument(code, source.patch));
         if (r.error) throw new Error(r.error);
         if (p) stFigures.runner.gl.deleteProgram(p.inspector.program);
         p = programs[name] = {key, inspector};
       }
       const at = [Math.floor(pixel[0]), Math.floor(pixel[1])];
-      rayPanelShow(panel, p.inspector.inspect(s.e.width, s.e.height, stFigures.uniforms(s), at));
+      if (index < 0) {
+        rayPanelShow(panel, p.inspector.inspect(s.e.width, s.e.height, stFigures.uniforms(s), at));
+      } else {
+        const [u, channels] = passInputs(s.graph, index, stFigures.uniforms(s));
+        rayPanelShow(panel, {...p.inspector.inspect(s.e.width, s.e.height, u, at, channels), pass: source.pass});
+      }
       state[name] = 'shown';
     } catch (ex) {
       state[name] = String(ex.message || ex);

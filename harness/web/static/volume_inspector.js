@@ -13,8 +13,9 @@ const ST_VOLUME_SLOTS = 1027; // the footer's RAY_INSPECT_SLOTS
 const ST_VOLUME_MAX = 65536; // record halves read at most
 
 class VolumeInspector extends RayInspector {
-  // The march of fragCoord's pixel [x, y] on a w x h canvas, the runner's uniforms u.
-  inspect(w, h, u, pixel) {
+  // The march of fragCoord's pixel [x, y] on a w x h canvas, the runner's uniforms u; channels:
+  // what the marching pass reads, as ShadertoyGL.drawPass takes them (none: all black).
+  inspect(w, h, u, pixel, channels = this.channels) {
     const gl = this.runner.gl;
     const slots = Math.min(ST_VOLUME_SLOTS, w * h);
     let header = null;
@@ -25,7 +26,7 @@ class VolumeInspector extends RayInspector {
       gl.uniform2f(gl.getUniformLocation(this.program, 'rayInspectPixel'), pixel[0], pixel[1]);
       gl.uniform1i(gl.getUniformLocation(this.program, 'rayInspectFirst'), first);
       this.runner.target(w, h, true);
-      this.runner.drawPass(this.program, w, h, u, this.channels);
+      this.runner.drawPass(this.program, w, h, u, channels);
       const data = this.runner.read(w, h, true); // bottom row first: the slots in order
       if (!header) {
         header = Array.from(data.slice(0, 4 * ST_VOLUME_HEADER));
