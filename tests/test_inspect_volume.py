@@ -135,3 +135,8 @@ def test_the_pages_offer_the_volume_inspector_where_the_clouds_march():
     served = build(REPO_ROOT / "shaders/07_volumetric_clouds.glsl", Defines(), None, 1)[0].as_json()
     assert served["inspectKind"] == "volume" and "volumeInspectIndex" in served["inspectFooter"]
     assert "volumeInspectSample" in served["inspect"]
+    folder = build(REPO_ROOT / "shaders/09_temporal_clouds", Defines(), None, 1)[0].as_json()
+    assert (folder["inspectKind"], folder["inspectPass"]) == ("volume", "Buffer A")
+    assert (
+        folder["inspect"].startswith("#define RAY_INSPECT 1\n") and "volumeInspectStep(" in folder["inspect"]
+    )

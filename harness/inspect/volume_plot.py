@@ -37,8 +37,8 @@ def _title(r: VolumeInspection) -> str:
     views = sum(1 for s in r.steps if s.kind == "step")
     return (
         f"{Path(r.shader).name}{passed}, {where}: {views} view steps, {r.coarse_samples} coarse, "
-        f"{r.light_taps} light taps; {END_TEXT.get(r.end, r.end)} at t = {r.t:.4g} km, "
-        f"T = {r.transmittance:.3g}"
+        f"{r.light_taps} light taps\n{END_TEXT.get(r.end, r.end)} at t = {r.t:.4g} km, "
+        f"transmittance {r.transmittance:.3g}"
     )
 
 
@@ -69,7 +69,7 @@ def _density_panel(ax, r: VolumeInspection) -> None:
     if views:
         right.step(
             [views[0].t - 0.5 * views[0].dt] + [s.t for s in views],
-            [1.0] + [s.transmittance for s in views],
+            [1.0 if views[0].index == 0 else views[0].transmittance] + [s.transmittance for s in views],
             where="post",
             color="#26993f",
             lw=1.3,

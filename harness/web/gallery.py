@@ -132,7 +132,7 @@ def gallery_entries(figures: list[Figure], size: tuple[int, int] | None = None) 
                                  fig.frame, page)  # fmt: skip
             found = multipass_inspect(fig.shader_path, fig.defines, page.shader["Shader"]["renderpass"])
             if found:
-                entry.inspect_patch, entry.inspect_kind, entry.inspect_pass = found
+                entry.inspect_patch, entry.inspect_kind, entry.inspect_pass = found[:3]
         else:
             export = export_shader(fig.shader_path, Defines.from_mapping(fig.defines))
             entry = GalleryEntry(

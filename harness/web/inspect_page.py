@@ -119,12 +119,19 @@ def _volume_marches(text: str) -> set[str]:
     return names
 
 
-def multipass_inspect(folder: str | Path, defines: Mapping[str, object], page_passes: list[dict]):
+def multipass_inspect(
+    folder: str | Path,
+    defines: Mapping[str, object],
+    page_passes: list[dict],
+    include_dirs: list[str | Path] | None = None,
+) -> tuple[list[dict], str, str, str] | None:
     """For a multipass figure (`page_passes`: its page's renderpasses, harness.web.multipass_page):
-    (patch, "volume", the pass's name) for the first pass in the site's order whose own file
-    calls a recorded volume march (shaders/09_temporal_clouds: Buffer A), or None. The patch
-    turns that pass's page code into its code with the instrumentation and RAY_INSPECT defined."""
-    graph = load_graph(folder, Defines.from_mapping(defines))
+    (patch, "volume", the pass's name, its instrumented code) for the first pass in the site's
+    order whose own file calls a recorded volume march (shaders/09_temporal_clouds: Buffer A),
+    or None. The instrumented code is that pass's page code with the instrumentation and
+    RAY_INSPECT defined (`raymarch serve` compiles it after Common); the patch turns the one into
+    the other (a figure's page patches the code on screen)."""
+    graph = load_graph(folder, Defines.from_mapping(defines), include_dirs)
     tabs = {t.name: t for t in graph_tabs(graph, keep_inspector=True)}
     lines = [f"#define {k} {v}" for k, v in defines.items()]
     for p in graph.passes:
@@ -142,7 +149,7 @@ def multipass_inspect(folder: str | Path, defines: Mapping[str, object], page_pa
         if plain is None:
             continue
         instrumented = f"#define {DEFINE} 1\n" + _strip_header(tabs[name].code, lines)
-        return inspect_patch(plain, instrumented), "volume", name
+        return inspect_patch(plain, instrumented), "volume", name, instrumented
     return None
 
 

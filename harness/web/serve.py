@@ -32,7 +32,7 @@ from ..files import file_stamps
 from ..graph.shader_folder import is_shader_folder, load_folder
 from ..preprocess import preprocess_file
 from ..shadertoy import PROLOGUE
-from .inspect_page import inspect_footer, inspect_kind, inspect_source
+from .inspect_page import inspect_footer, inspect_kind, inspect_source, multipass_inspect
 from .multipass_page import MultipassPage, multipass_page
 from .serve_page import page_html
 
@@ -51,6 +51,7 @@ class Build:
     multipass: MultipassPage | None = None
     inspect: str = ""  # the shader preprocessed with RAY_INSPECT, for the ray panel ("" if it does not march)
     inspect_kind: str = "surface"  # what it records: "surface" or "volume" (harness.web.inspect_page)
+    inspect_pass: str = ""  # a multipass build: the pass `inspect` is the code of (after Common)
     # glslangValidator's word on the export, for the terminal (the page shows WebGL's own): so a
     # compile error is seen where the command runs too; "" when it compiles or glslang is absent.
     compile_log: str = ""
@@ -66,6 +67,7 @@ class Build:
             "inspect": self.inspect,
             "inspectFooter": inspect_footer(self.inspect_kind) if self.inspect else "",
             "inspectKind": self.inspect_kind if self.inspect else "",
+            "inspectPass": self.inspect_pass,
         }
         if self.multipass:
             out |= {"shader": self.multipass.shader, "header": self.multipass.header}
@@ -85,7 +87,14 @@ def build_folder(
     read = [Path(f) for p in graph.passes for f in p.program.source.paths]
     knobs = [{"name": k.name, "value": k.value, "isInt": k.is_int, "guard": page.guards[k.name]}
              for k in page.knobs]  # fmt: skip
-    return Build(version, knobs=knobs, multipass=page), list(dict.fromkeys(files + read))
+    build = Build(version, knobs=knobs, multipass=page)
+    try:
+        found = multipass_inspect(folder, defines, page.shader["Shader"]["renderpass"], include_dirs)
+    except HarnessError:  # the pass's code is no patch away from its page code: no ray panel
+        found = None
+    if found:  # the ray panel: the pass that marches, its code with the inspector's hooks
+        _, build.inspect_kind, build.inspect_pass, build.inspect = found
+    return build, list(dict.fromkeys(files + read))
 
 
 def build(

@@ -14,7 +14,7 @@
 //
 // For tests: the panel is NAME--rays; window.stInspectState[NAME] is 'loading', 'compiling',
 // 'shown' or the error.
-/* global stFigures, RayInspector, VolumeInspector, rayPanelShow */
+/* global stFigures, RayInspector, VolumeInspector, volumeInspectInputs, rayPanelShow */
 /* exported stInspectLoaded */
 'use strict';
 
@@ -87,21 +87,6 @@ function stInspectLoaded(name, data) {
     }
     return out.join('\n');
   }
-  // The uniforms and channels pass `index` of a multipass chain had at the frame on screen: the
-  // buffers that run before it this frame as they are now, its own and those after it as they
-  // were before this frame (the other of each buffer's two textures).
-  function passInputs(graph, index, base) {
-    const pass = graph.shader.passes[index], f = graph.frame;
-    const u = {...base, time: f / 60, frame: f, timeDelta: 1 / 60, frameRate: 60};
-    const channels = graph.channels(pass, graph.samplers[index], u);
-    const order = graph.shader.passes.map((q) => q.output);
-    pass.channels.forEach((ch, i) => {
-      if (ch && ch.kind === 'buffer' && order.indexOf(ch.buffer) >= index) {
-        channels.textures[i] = graph.targets[ch.buffer][1 - graph.latest[ch.buffer]][0];
-      }
-    });
-    return [u, channels];
-  }
   const nextTask = () => new Promise((r) => setTimeout(r, 0));
   async function inspect(s, pixel) {
     const name = s.e.name, panel = panelOf(s);
@@ -134,7 +119,7 @@ function stInspectLoaded(name, data) {
       if (index < 0) {
         rayPanelShow(panel, p.inspector.inspect(s.e.width, s.e.height, stFigures.uniforms(s), at));
       } else {
-        const [u, channels] = passInputs(s.graph, index, stFigures.uniforms(s));
+        const [u, channels] = volumeInspectInputs(s.graph, index, stFigures.uniforms(s));
         rayPanelShow(panel, {...p.inspector.inspect(s.e.width, s.e.height, u, at, channels), pass: source.pass});
       }
       state[name] = 'shown';

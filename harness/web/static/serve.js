@@ -9,7 +9,8 @@
 // in the ray panel (ray_panel.js, docs/inspect.md), for the frame on screen and the knobs set.
 // For tests: window.serveState = {version, drawnVersion, error, frames} and
 // window.servePixel(x, y) (RGBA bytes, y from the bottom, as gl.readPixels).
-/* global ShadertoyGL, ShadertoyGraph, stImageGraph, stParseShadertoy, RayInspector, VolumeInspector, rayPanelShow */
+/* global ShadertoyGL, ShadertoyGraph, stImageGraph, stParseShadertoy, RayInspector, VolumeInspector,
+   volumeInspectInputs, rayPanelShow */
 'use strict';
 
 (() => {
@@ -65,16 +66,18 @@
     frameNo = 0;
     state.drawnVersion = build.version;
     showError('');
-    compileInspector(ov.text);
+    compileInspector(build.shader ? build.header + ov.text : ov.text);
   }
-  // The ray panel's program: the build's inspect source with the same knob lines in front.
-  function compileInspector(knobLines) {
+  // The ray panel's program: the build's inspect source with the same knob lines in front; for
+  // a multipass build, the code of the pass that marches (build.inspectPass), after Common.
+  function compileInspector(prefix) {
     if (inspector) runner.gl.deleteProgram(inspector.program);
     inspector = null;
-    if (!build.inspect || build.shader || !runner.floatTarget) return;
+    if (!build.inspect || (build.shader && !build.inspectPass) || !runner.floatTarget) return;
     const Inspector = build.inspectKind === 'volume' ? VolumeInspector : RayInspector;
     const next = new Inspector(runner, build.inspectFooter);
-    if (!next.compile(knobLines + build.inspect).error) inspector = next;
+    const common = build.shader && graph.shader.common !== null ? graph.shader.common + '\n' : '';
+    if (!next.compile(prefix + common + build.inspect).error) inspector = next;
   }
   function knobControls() {
     const box = $('knobs');
@@ -142,8 +145,15 @@
   canvas.addEventListener('click', (ev) => {
     if (!inspector) return;
     const [x, y] = pixelAt(ev);
+    const at = [Math.floor(x), Math.floor(y)];
+    if (build.inspectPass) {  // a multipass build: that pass's inputs at the frame on screen
+      const index = graph.shader.passes.findIndex((q) => q.label === build.inspectPass);
+      const [u, channels] = volumeInspectInputs(graph, index, {mouse, date});
+      rayPanelShow($('ray-panel'), {...inspector.inspect(W, H, u, at, channels), pass: build.inspectPass});
+      return;
+    }
     const u = {time: t, frame: state.frames, timeDelta: 1 / 60, frameRate: 60, mouse, date};
-    rayPanelShow($('ray-panel'), inspector.inspect(W, H, u, [Math.floor(x), Math.floor(y)]));
+    rayPanelShow($('ray-panel'), inspector.inspect(W, H, u, at));
   });
   $('play').addEventListener('click', (ev) => {
     playing = !playing;

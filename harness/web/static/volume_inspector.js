@@ -3,6 +3,7 @@
 // what `raymarch inspect --json` prints for chapter 07's clouds. The same interface as
 // RayInspector (ray_inspector.js), which it borrows its runner handling from.
 /* global RayInspector */
+/* exported volumeInspectInputs */
 'use strict';
 
 const ST_VOLUME_ENDS = ['miss', 'empty', 'opaque', 'exit', 'distance_cap', 'coarse_cut', 'step_cap',
@@ -72,4 +73,21 @@ function volumeInspectDecode(header, halves, pixel, size, u) {
   };
   if (2 * records > ST_VOLUME_MAX) r.truncated = true;
   return r;
+}
+
+// The uniforms and channels pass `index` of a multipass chain (a ShadertoyGraph) had at its
+// latest frame: base's mouse and date, the buffers that run before the pass this frame as they
+// are now, its own and those after it as they were before this frame (the other of each
+// buffer's two textures). For the figures (figure_inspect.js) and `raymarch serve` (serve.js).
+function volumeInspectInputs(graph, index, base) {
+  const pass = graph.shader.passes[index], f = graph.frame;
+  const u = {...base, time: f / 60, frame: f, timeDelta: 1 / 60, frameRate: 60};
+  const channels = graph.channels(pass, graph.samplers[index], u);
+  const order = graph.shader.passes.map((q) => q.output);
+  pass.channels.forEach((ch, i) => {
+    if (ch && ch.kind === 'buffer' && order.indexOf(ch.buffer) >= index) {
+      channels.textures[i] = graph.targets[ch.buffer][1 - graph.latest[ch.buffer]][0];
+    }
+  });
+  return [u, channels];
 }

@@ -50,13 +50,17 @@ function volumePanelSvg(r, width = 640) {
   }
   const views = r.steps.filter((s) => s.kind === 'step');
   if (views.length) {
-    let path = `M${sx(views[0].t - 0.5 * views[0].dt)} ${ty(1)}`;
+    // from 1 where the march starts, or (a later segment) from its first step's value
+    const start = views[0].i === 0 ? 1 : views[0].transmittance;
+    let path = `M${sx(views[0].t - 0.5 * views[0].dt)} ${ty(start)}`;
     for (const s of views) path += `H${sx(s.t)}V${ty(s.transmittance)}`;
     parts.push(`<path d="${path}H${sx(r.t)}" fill="none" stroke="#26993f" stroke-width="1.5"/>`);
   }
   parts.push(`<line x1="${left}" y1="${ty(r.settings.cutoff)}" x2="${width - pad}" y2="${ty(r.settings.cutoff)}" ` +
              'stroke="#d62728" stroke-dasharray="2 2"/>');
-  parts.push(`<text x="${pad}" y="${top + 10}">${sigmaMax.toPrecision(3)}</text>`);
+  const dense = r.steps.some((s) => s.sigma_t > 0);
+  parts.push(`<text x="${pad}" y="${top + 10}">${dense ? sigmaMax.toPrecision(3) : '0'}</text>`);
+  if (!dense) parts.push(`<text x="${left + 8}" y="${top + plotH / 2}">no density sampled</text>`);
   parts.push(`<text x="${pad}" y="${top + plotH}">0</text>`);
   rows.forEach((kind, k) => {
     const y = ticksTop + k * rowH;
