@@ -26,15 +26,13 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
 from ..defines import NO_DEFINES, Defines
-from ..errors import HarnessError
+from ..errors import HarnessError, ShaderError
 from ..export import export_folder_json, export_source
 from ..files import file_stamps
 from ..graph.shader_folder import is_shader_folder, load_folder
-from ..inspect.strip import DEFINE as INSPECT_DEFINE
-from ..inspect.strip import FOOTER as INSPECT_FOOTER
-from ..inspect.strip import inspectable
 from ..preprocess import preprocess_file
 from ..shadertoy import PROLOGUE
+from .inspect_page import inspect_footer, inspect_kind, inspect_source, multipass_inspect
 from .multipass_page import MultipassPage, multipass_page
 from .serve_page import page_html
 
@@ -52,6 +50,8 @@ class Build:
     error: str = ""
     multipass: MultipassPage | None = None
     inspect: str = ""  # the shader preprocessed with RAY_INSPECT, for the ray panel ("" if it does not march)
+    inspect_kind: str = "surface"  # what it records: "surface" or "volume" (harness.web.inspect_page)
+    inspect_pass: str = ""  # a multipass build: the pass `inspect` is the code of (after Common)
     # glslangValidator's word on the export, for the terminal (the page shows WebGL's own): so a
     # compile error is seen where the command runs too; "" when it compiles or glslang is absent.
     compile_log: str = ""
@@ -65,7 +65,9 @@ class Build:
             "prologueLines": PROLOGUE.count("\n"),
             "error": self.error,
             "inspect": self.inspect,
-            "inspectFooter": INSPECT_FOOTER if self.inspect else "",
+            "inspectFooter": inspect_footer(self.inspect_kind) if self.inspect else "",
+            "inspectKind": self.inspect_kind if self.inspect else "",
+            "inspectPass": self.inspect_pass,
         }
         if self.multipass:
             out |= {"shader": self.multipass.shader, "header": self.multipass.header}
@@ -85,7 +87,14 @@ def build_folder(
     read = [Path(f) for p in graph.passes for f in p.program.source.paths]
     knobs = [{"name": k.name, "value": k.value, "isInt": k.is_int, "guard": page.guards[k.name]}
              for k in page.knobs]  # fmt: skip
-    return Build(version, knobs=knobs, multipass=page), list(dict.fromkeys(files + read))
+    build = Build(version, knobs=knobs, multipass=page)
+    try:
+        found = multipass_inspect(folder, defines, page.shader["Shader"]["renderpass"], include_dirs)
+    except HarnessError:  # the pass's code is no patch away from its page code: no ray panel
+        found = None
+    if found:  # the ray panel: the pass that marches, its code with the inspector's hooks
+        _, build.inspect_kind, build.inspect_pass, build.inspect = found
+    return build, list(dict.fromkeys(files + read))
 
 
 def build(
@@ -104,9 +113,13 @@ def build(
         return Build(version, error=str(exc)), source.paths
     knobs = [{"name": k.name, "value": k.value, "isInt": k.is_int} for k in export.knobs if k.numeric]
     origins = [str(o) if o else None for o in export.image_origins]
-    marching = preprocess_file(shader, include_dirs, defines | {INSPECT_DEFINE: "1"})
-    inspect = marching.text if inspectable(marching) else ""
-    build = Build(version, export.image, knobs, origins, inspect=inspect, compile_log=_compile_log(export))
+    try:
+        inspect = inspect_source(shader, defines, include_dirs)
+    except ShaderError:  # nothing the library's marchers record: no ray panel
+        inspect = ""
+    kind = inspect_kind(inspect)
+    build = Build(version, export.image, knobs, origins, inspect=inspect, inspect_kind=kind or "surface",
+                  compile_log=_compile_log(export))  # fmt: skip
     return build, source.paths
 
 

@@ -14,7 +14,7 @@
 //
 // For tests: the panel is NAME--rays; window.stInspectState[NAME] is 'loading', 'compiling',
 // 'shown' or the error.
-/* global stFigures, RayInspector, rayPanelShow */
+/* global stFigures, RayInspector, VolumeInspector, volumeInspectInputs, rayPanelShow */
 /* exported stInspectLoaded */
 'use strict';
 
@@ -93,21 +93,35 @@ function stInspectLoaded(name, data) {
     try {
       state[name] = 'loading';
       const source = await load(s);
-      const knobs = stFigures.knobLines(s), code = stFigures.codeShown(s), key = knobs + code;
+      // a multipass figure: the pass that marches (source.pass), after its Common, with its channels
+      const index = source.pass ? s.graph.shader.passes.findIndex((q) => q.label === source.pass) : -1;
+      if (source.pass && index < 0) throw new Error(`the figure has no ${source.pass}`);
+      const knobs = (s.e.shader ? s.e.header : '') + stFigures.knobLines(s);
+      const common = index >= 0 && s.graph.shader.common !== null ? s.graph.shader.common + '\n' : '';
+      const code = index >= 0 ? (s.shown ? s.shown[index] : s.graph.shader.passes[index].code)
+        : stFigures.codeShown(s);
+      const key = knobs + code;
       let p = programs[name];
       if (!p || p.key !== key) {
         state[name] = 'compiling';
         panel.hidden = false;
         panel.textContent = 'compiling the inspector...';
         await nextTask();  // let the page show that before the compile blocks it
-        const inspector = new RayInspector(stFigures.runner, footer);
-        const r = inspector.compile(knobs + instrument(code, source.patch));
+        // A volume march (chapter 07's clouds) has its own strip, which its script carries.
+        const Inspector = source.kind === 'volume' ? VolumeInspector : RayInspector;
+        const inspector = new Inspector(stFigures.runner, source.footer || footer);
+        const r = inspector.compile(knobs + common + instrument(code, source.patch));
         if (r.error) throw new Error(r.error);
         if (p) stFigures.runner.gl.deleteProgram(p.inspector.program);
         p = programs[name] = {key, inspector};
       }
       const at = [Math.floor(pixel[0]), Math.floor(pixel[1])];
-      rayPanelShow(panel, p.inspector.inspect(s.e.width, s.e.height, stFigures.uniforms(s), at));
+      if (index < 0) {
+        rayPanelShow(panel, p.inspector.inspect(s.e.width, s.e.height, stFigures.uniforms(s), at));
+      } else {
+        const [u, channels] = volumeInspectInputs(s.graph, index, stFigures.uniforms(s));
+        rayPanelShow(panel, {...p.inspector.inspect(s.e.width, s.e.height, u, at, channels), pass: source.pass});
+      }
       state[name] = 'shown';
     } catch (ex) {
       state[name] = String(ex.message || ex);
