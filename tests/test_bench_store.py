@@ -102,6 +102,13 @@ def test_a_scene_stored_from_an_older_shader_is_flagged_stale(tmp_path):
     assert [bool(s["stale"]) for s in doc["scenes"]] == [False, True]
 
 
+@pytest.mark.parametrize("name", list(SCENE_BY_NAME))
+def test_every_scene_has_a_hash_in_both_modes(name):
+    """The clouds' temporal settings draw a multipass folder (chapter 09): hashed too."""
+    scene = SCENE_BY_NAME[name]
+    assert len({store.shader_hash(scene, quick=True), store.shader_hash(scene, quick=False)}) == 2
+
+
 def test_the_hash_changes_with_the_defines_a_scene_runs():
     scene = SCENE_BY_NAME["spheres"]
     assert store.shader_hash(scene, quick=True) != store.shader_hash(scene, quick=False)  # other sweeps

@@ -22,8 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..defines import Defines
 from ..errors import OutputError
 from ..files import write_atomic
+from ..graph.multipass import load_graph
 from ..paths import LIBRARY_ROOT
 from ..session import load_program
 from .model import BenchResult, Reference, Scene, SceneRun
@@ -46,7 +48,11 @@ def shader_hash(scene: Scene, quick: bool) -> str:
     h = hashlib.sha256()
     shaders = [scene.shader] + ([TEMPORAL_SHADER] if scene.volume else [])
     for shader in shaders:
-        h.update(load_program(LIBRARY_ROOT / shader).fragment.encode())
+        path = LIBRARY_ROOT / shader
+        if path.is_dir():  # a multipass folder: every pass as drawn, and how its channels are bound
+            h.update(repr(load_graph(path, Defines()).passes).encode())
+        else:
+            h.update(load_program(path).fragment.encode())
     defines = [sorted(scene.reference_defines.items())] + [list(s.defines) for s in sweep(scene, quick)]
     h.update(json.dumps(defines).encode())
     return h.hexdigest()[:16]
@@ -63,8 +69,9 @@ def _commit() -> str:
         return ""
 
 
-def conditions(scene: Scene, quick: bool, info: dict, repeats: int, passes: int, load_start: float) -> dict:
-    """What a scene's run ran under; called when it ends (its load average then, and at its start)."""
+def conditions(info: dict, quick: bool, repeats: int, passes: int, load_start: float, digest: str) -> dict:
+    """What a scene's run ran under; called when it ends (its load average then, and at its start;
+    `digest`, its shader_hash, taken before it ran: a failure to read the shader is told at once)."""
     return {
         "date": datetime.datetime.now().astimezone().isoformat(timespec="minutes"),
         "commit": _commit(),
@@ -75,7 +82,7 @@ def conditions(scene: Scene, quick: bool, info: dict, repeats: int, passes: int,
         "mode": "quick" if quick else "full",
         "repeats": repeats,
         "timing_passes": passes,
-        "shader_hash": shader_hash(scene, quick),
+        "shader_hash": digest,
     }
 
 

@@ -32,7 +32,7 @@ from .plots import ERROR_LABELS
 from .reference import ANALYTIC
 from .run import SettingRenderer
 from .scenes import SCENE_BY_NAME, SCENES
-from .store import conditions
+from .store import conditions, shader_hash
 from .sweep import sweep
 
 SURFACE_SIZE = {True: (160, 90), False: (320, 180)}  # quick, full
@@ -170,9 +170,9 @@ def run_bench(
         # megabyte each on llvmpipe), and a full run compiles over a thousand.
         with Session(timeout=600) as session:
             machine = machine or machine_description(session)
-            load_start = os.getloadavg()[0]
+            load_start, digest = os.getloadavg()[0], shader_hash(scene, quick)
             run = run_scene(session, scene, quick, repeats, progress=progress, timing_passes=passes)
-            run.conditions = conditions(scene, quick, session.info(), repeats, passes, load_start)
+            run.conditions = conditions(session.info(), quick, repeats, passes, load_start, digest)
             runs.append(run)
     bench = BenchRun(quick, machine, repeats, runs)
     bench.seconds = time.perf_counter() - start
