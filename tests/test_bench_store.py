@@ -109,6 +109,17 @@ def test_every_scene_has_a_hash_in_both_modes(name):
     assert len({store.shader_hash(scene, quick=True), store.shader_hash(scene, quick=False)}) == 2
 
 
+def test_the_hash_does_not_depend_on_where_the_clone_is(tmp_path, monkeypatch):
+    import shutil
+
+    clouds = SCENE_BY_NAME["clouds"]
+    here = store.shader_hash(clouds, quick=True)
+    for folder in ("shaders", "common"):
+        shutil.copytree(store.LIBRARY_ROOT / folder, tmp_path / folder)
+    monkeypatch.setattr(store, "LIBRARY_ROOT", tmp_path)
+    assert store.shader_hash(clouds, quick=True) == here
+
+
 def test_the_hash_changes_with_the_defines_a_scene_runs():
     scene = SCENE_BY_NAME["spheres"]
     assert store.shader_hash(scene, quick=True) != store.shader_hash(scene, quick=False)  # other sweeps

@@ -49,8 +49,8 @@ def shader_hash(scene: Scene, quick: bool) -> str:
     shaders = [scene.shader] + ([TEMPORAL_SHADER] if scene.volume else [])
     for shader in shaders:
         path = LIBRARY_ROOT / shader
-        if path.is_dir():  # a multipass folder: every pass as drawn, and how its channels are bound
-            h.update(repr(load_graph(path, Defines()).passes).encode())
+        if path.is_dir():  # a multipass folder: the graph's digest of all that changes its pixels
+            h.update(load_graph(path, Defines()).key.encode())
         else:
             h.update(load_program(path).fragment.encode())
     defines = [sorted(scene.reference_defines.items())] + [list(s.defines) for s in sweep(scene, quick)]
