@@ -1,6 +1,7 @@
 """Every subcommand meets bad input and unwritable outputs with one line and exit 1 or 2, never a
-Python traceback: a catalogue run through the real command line, and the failures a subprocess
-cannot stage (a full disk, a broken image, a browser that will not start) run in-process."""
+Python traceback: a catalogue run through main() in-process (a few of its cases through the real
+command line too), and the failures a subprocess cannot stage (a full disk, a broken image, a
+browser that will not start)."""
 
 from __future__ import annotations
 
@@ -163,23 +164,50 @@ def staged(tmp_path_factory) -> Path:
     return tmp
 
 
+def _argv(case, staged: Path) -> list[str]:
+    return [a.replace("{tmp}", str(staged)) for a in case[1]]
+
+
+def _check_outcome(case, code: int, stdout: str, stderr: str) -> None:
+    _, _, expected, text = case
+    output = stdout + stderr
+    assert "Traceback" not in output, output
+    assert code == expected, output
+    assert text in stderr, stderr
+    assert stat.S_ISCHR(os.stat("/dev/full").st_mode)  # a device is never replaced by an output
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("case", _catalogue(), ids=lambda c: c[0])
-def test_catalogue_one_line_and_exit_code(staged, case):
-    _, args, code, text = case
-    argv = [a.replace("{tmp}", str(staged)) for a in args]
+def test_catalogue_one_line_and_exit_code(staged, case, capfd, monkeypatch):
+    """In-process, through main() as the `raymarch` program calls it (an interpreter's start per
+    case cost most of this catalogue's time); what reaches the file descriptors, a render
+    worker's included, is what is checked. The real program runs a few of them below."""
+    monkeypatch.chdir(REPO_ROOT)
+    try:
+        code = main(_argv(case, staged))
+    except SystemExit as exc:  # argparse's exit for bad usage, as the program would exit
+        code = exc.code if isinstance(exc.code, int) else 1
+    captured = capfd.readouterr()
+    _check_outcome(case, code, captured.out, captured.err)
+
+
+# Through a real `python -m harness.cli`: a usage error, a missing file, a compile error (which
+# goes through the render worker), and no command at all.
+THROUGH_THE_PROGRAM = ["render-bad-option", "export-missing", "render-compile-error", "no-command"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", [c for c in _catalogue() if c[0] in THROUGH_THE_PROGRAM], ids=lambda c: c[0])
+def test_catalogue_through_the_real_command_line(staged, case):
     r = subprocess.run(
-        [sys.executable, "-m", "harness.cli", *argv],
+        [sys.executable, "-m", "harness.cli", *_argv(case, staged)],
         capture_output=True,
         text=True,
         cwd=REPO_ROOT,
         timeout=120,
     )
-    output = r.stdout + r.stderr
-    assert "Traceback" not in output, output
-    assert r.returncode == code, output
-    assert text in r.stderr, r.stderr
-    assert stat.S_ISCHR(os.stat("/dev/full").st_mode)  # a device is never replaced by an output
+    _check_outcome(case, r.returncode, r.stdout, r.stderr)
 
 
 def test_every_subcommand_is_in_the_catalogue():
