@@ -15,6 +15,7 @@ import pytest
 from harness.image import read_image
 from harness.paths import REPO_ROOT
 
+from .cli_in_process import raymarch_in_process
 from .test_render import ENDLESS
 
 
@@ -28,7 +29,13 @@ DATA = Path(__file__).parent / "data"
 CHAPTER1 = REPO_ROOT / "shaders" / "01_canvas_traversal.glsl"
 
 
-def raymarch(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+def raymarch(*args: object) -> subprocess.CompletedProcess:
+    """A command through main(), in this process (tests/cli_in_process.py)."""
+    return raymarch_in_process(*args)
+
+
+def raymarch_program(*args: object, timeout: float = 120) -> subprocess.CompletedProcess:
+    """A command through the `raymarch` program itself, a fresh interpreter."""
     return subprocess.run(
         [sys.executable, "-m", "harness.cli", *map(str, args)],
         capture_output=True, text=True, timeout=timeout, cwd=REPO_ROOT,
@@ -93,7 +100,7 @@ def test_exit_codes_and_messages(tmp_path):
 def test_timeout_exits_1_and_writes_nothing(tmp_path):
     shader = tmp_path / "slow.glsl"
     shader.write_text(ENDLESS)
-    r = raymarch("render", shader, "-o", tmp_path / "s.png", "--size", 1024, 1024, "--timeout", 2)
+    r = raymarch_program("render", shader, "-o", tmp_path / "s.png", "--size", 1024, 1024, "--timeout", 2)
     assert r.returncode == 1 and "no result after 2 s" in r.stderr
     assert not (tmp_path / "s.png").exists()
 
@@ -268,7 +275,7 @@ def test_figures_only_merges_into_the_index_and_its_commands_run(tmp_path):
     argv = shlex.split(fig08)[1:]
     argv[argv.index("-o") + 1] = str(tmp_path / "pasted.png")
     argv[argv.index("--size") + 1 : argv.index("--size") + 3] = ["32", "18"]
-    r = subprocess.run([sys.executable, "-m", "harness.cli", *argv, "-q"], capture_output=True, text=True)
+    r = raymarch(*argv, "-q")
     assert r.returncode == 0 and (tmp_path / "pasted.png").is_file(), r.stderr
 
 
@@ -332,8 +339,7 @@ def test_channel_options_give_a_single_file_its_textures(tmp_path):
     tex = str(tmp_path / "t.png")
 
     def render(*options: str) -> subprocess.CompletedProcess:
-        cmd = [sys.executable, "-m", "harness.cli", "render", str(shader), "-o", str(tmp_path / "o.exr")]
-        return subprocess.run([*cmd, "--size", "2", "2", "-q", *options], capture_output=True, text=True)
+        return raymarch("render", shader, "-o", tmp_path / "o.exr", "--size", 2, 2, "-q", *options)
 
     assert render("--channel1", tex).returncode == 0
     flipped = read_image(tmp_path / "o.exr")[1, 0]  # the site flips textures: texel row 0 is the bottom

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import re
 import subprocess
-import sys
 
 import pytest
 
@@ -13,8 +12,10 @@ from harness.errors import UsageError
 from harness.glsl.defines import check_defines
 from harness.glsl.views import format_views, read_declarations
 from harness.manifest import load_manifest
-from harness.paths import REPO_ROOT, SHADERS_DIR
+from harness.paths import SHADERS_DIR
 from harness.preprocess import preprocess_file
+
+from .cli_in_process import raymarch_in_process
 
 CH02 = SHADERS_DIR / "02_sphere_tracing.glsl"
 CH07 = SHADERS_DIR / "07_volumetric_clouds.glsl"
@@ -22,9 +23,7 @@ CHAPTERS = sorted(SHADERS_DIR.glob("0*.glsl"))
 
 
 def raymarch(*args) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "harness.cli", *map(str, args)], capture_output=True, text=True, cwd=REPO_ROOT
-    )
+    return raymarch_in_process(*args)  # the program's own start and exit: tests/test_cli.py
 
 
 def test_a_misspelt_name_warns_with_the_closest_knob():

@@ -25,6 +25,8 @@ from harness.fidelity.experiments import VARIANTS, transform
 from harness.graph.multipass import load_graph
 from harness.graph.shadertoy_json import load_json
 
+from .cli_in_process import raymarch_in_process
+
 VARIANT = {v.name: v for v in VARIANTS}
 PERMISSIVE = {"MIT", "CC0-1.0", "Apache-2.0", "BSD", "ISC", "Unlicense"}
 
@@ -319,7 +321,7 @@ def test_check_browser_runs_a_pass_graph_with_its_texture_and_keys(tmp_path):
      (["check", "--browser", "x.glsl", "--sizes", "1x1"], "draws one frame")],
 )  # fmt: skip
 def test_check_browser_usage_errors_exit_2(args, message):
-    r = raymarch(*args)
+    r = raymarch_in_process(*args)  # refused before any browser starts: main() in this process
     assert r.returncode == 2 and message in r.stderr
 
 
