@@ -270,15 +270,20 @@ CHAPTER_PAGES = [page.file for page in load_outline()]
 def _page_in_chromium(browser, served_book: str, file: str) -> dict:
     page, messages = browser.open(served_book + file)
     try:
-        try:
-            page.wait_for_function(READY, timeout=120_000)
-        except Exception as exc:
-            raise AssertionError(f"{file} never became ready: {messages[:5]}") from exc
-        page.evaluate(DRAW_ALL)  # the figures out of view too (they compile when scrolled to)
-        state = page.evaluate(PAGE_STATE)
+        return _loaded_page_state(page, messages, file)
     finally:
         page.close()
-    noise = [m for m in messages if not DRIVER_NOTE.search(m)]
+
+
+def _loaded_page_state(page, messages: list[str], file: str, first_message: int = 0) -> dict:
+    """The state of the page just opened at `file`, once ready; its messages from `first_message` on."""
+    try:
+        page.wait_for_function(READY, timeout=120_000)
+    except Exception as exc:
+        raise AssertionError(f"{file} never became ready: {messages[first_message:][:5]}") from exc
+    page.evaluate(DRAW_ALL)  # the figures out of view too (they compile when scrolled to)
+    state = page.evaluate(PAGE_STATE)
+    noise = [m for m in messages[first_message:] if not DRIVER_NOTE.search(m)]
     assert noise == [] and state["galleryErrors"] == [], (file, noise, state["galleryErrors"])
     for c in state["canvases"]:
         assert c["opaque"] == 1.0 and c["colours"] > 1, (file, c)  # drawn, not one flat colour
@@ -329,10 +334,20 @@ def test_every_other_page_loads_and_links_in_chromium(book, served_book, browser
     others = [f for f in files if f not in CHAPTER_PAGES]
     assert len(others) > 10 and set(CHAPTER_PAGES) <= set(files)
     checked = 0
-    for file in others[share::OTHER_PAGE_SHARES]:
-        state = _page_in_chromium(browser, served_book, file)
-        assert state["canvases"] == [], file  # the figures live on the chapter pages only
-        checked += _check_links(book, served_book, file, state)
+    mine = others[share::OTHER_PAGE_SHARES]
+    # One tab that goes from page to page, as a reader's does (a page of its own each, a browser
+    # context and renderer each, cost more than twice the CPU); each page's messages are its own.
+    page, messages = browser.open(served_book + mine[0])
+    try:
+        for i, file in enumerate(mine):
+            first_message = len(messages)
+            if i:
+                page.goto(served_book + file)
+            state = _loaded_page_state(page, messages, file, 0 if i == 0 else first_message)
+            assert state["canvases"] == [], file  # the figures live on the chapter pages only
+            checked += _check_links(book, served_book, file, state)
+    finally:
+        page.close()
     assert checked > 100
 
 
