@@ -16,6 +16,7 @@ Run it on text whose conditionals are already resolved (harness.glsl.conditional
 
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -55,9 +56,10 @@ class Token(NamedTuple):
     start: int  # offset in the source text
 
 
-@dataclass
+@dataclass(frozen=True)
 class Decl:
-    """One top-level declaration: its text span and what it defines and references."""
+    """One top-level declaration: its text span and what it defines and references. Frozen: the
+    split of a text is cached and shared (dataclasses.replace gives a changed copy)."""
 
     kind: str  # "macro", "directive", "function", "prototype", "struct", "variable", "other"
     start: int  # offset of its first significant character
@@ -170,6 +172,12 @@ def _analyse(tokens: list[Token], structs: set[str]) -> tuple[str, list[str], li
 
 def split_declarations(text: str) -> list[Decl]:
     """Split `text` (conditionals resolved) into its top-level declarations, in order."""
+    return list(_split_declarations(text))
+
+
+# An export splits the same few texts many times over (a book build: 473 splits of 86 texts).
+@functools.lru_cache(maxsize=128)
+def _split_declarations(text: str) -> tuple[Decl, ...]:
     tokens = _tokens_without_spaces(text)
     decls: list[Decl] = []
     structs: set[str] = set()
@@ -191,12 +199,10 @@ def split_declarations(text: str) -> list[Decl]:
         if kind == "struct":
             structs.update(names[:1])
         end = body[-1].start + len(body[-1].text)
-        decl = Decl(kind, tok.start, end, trivia_start, names, _references(body) - set(names), signature)
-        if kind == "macro":
-            decl.references = _macro_references(tok.text)
-        decls.append(decl)
+        references = _macro_references(tok.text) if kind == "macro" else _references(body) - set(names)
+        decls.append(Decl(kind, tok.start, end, trivia_start, names, references, signature))
         trivia_start = end
-    return decls
+    return tuple(decls)
 
 
 def _macro_references(directive: str) -> set[str]:
