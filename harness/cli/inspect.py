@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..inspect.volume import VolumeInspection
 from .options import add_shader_options, finite_float
 from .views import warn_defines
 
@@ -22,6 +21,7 @@ def inspect_command(args) -> int:
 
     warn_defines(args, args.shader)
     from ..inspect import inspect_ray
+    from ..inspect.volume import VolumeInspection  # numpy and the graph: not at the CLI's start
 
     settings = FrameSettings(width=args.size[0], height=args.size[1], time=args.time, frame=args.frame)
     with Session(timeout=args.timeout) as session:
@@ -46,6 +46,8 @@ def inspect_command(args) -> int:
 
 
 def _summary(r) -> str:
+    from ..inspect.volume import VolumeInspection
+
     if isinstance(r, VolumeInspection):
         return _volume_summary(r)
     lines = [
