@@ -90,7 +90,7 @@ def test_the_temporal_clouds_turn_and_start_their_accumulation_again(served_book
     fig = FIGURES["ch04-temporal-clouds"]
     page, messages = open_figure(browser, served_book + "04-clouds.html", fig.name)
     try:
-        assert page.evaluate(HINT, fig.name) == "drag to look around"  # no click hint
+        assert page.evaluate(HINT, fig.name) == "drag to look around; click a pixel to see its ray"
         at_rest = canvas_image(page, fig.name)
         assert compare_images(at_rest, harness(session, fig), PAGE_TOLERANCE).ok
         # the button held: every frame a whole short march of the turned view
