@@ -276,6 +276,7 @@ float volumeInspectStopT = 0.0;    // and the t where it saw it
 
 // A view march begins over the slab interval `slab` (clipped to tMax), with transmittance
 // `transmittance0` (1, or what earlier segments left); the first of the pixel is recorded.
+// use: void volumeInspectBegin(vec2 slab, float tMax, float cutoff, float transmittance0)
 void volumeInspectBegin(vec2 slab, float tMax, float cutoff, float transmittance0) {
     volumeInspectActive = volumeInspectSettings.w == 0.0;
     volumeInspectSettings.w += 1.0;
@@ -287,7 +288,8 @@ void volumeInspectBegin(vec2 slab, float tMax, float cutoff, float transmittance
     volumeInspectTotals.x = transmittance0;
 }
 
-// The part of the slab the view steps go over, and how many steps it is laid out in.
+// The part of the slab the view steps go over.
+// use: void volumeInspectPart(vec2 part)
 void volumeInspectPart(vec2 part) {
     if (!volumeInspectActive) return;
     volumeInspectSpan.zw = part;
@@ -295,6 +297,9 @@ void volumeInspectPart(vec2 part) {
         volumeInspectEnd = vec4(part.x, float(VOLUME_END_EMPTY), 0.0, 0.0);
     }
 }
+
+// How many steps the part is laid out in.
+// use: void volumeInspectSteps(int steps)
 void volumeInspectSteps(int steps) {
     if (volumeInspectActive) volumeInspectSettings.x = float(steps);
 }
@@ -311,6 +316,7 @@ void volumeInspectStep(int kind, int i, float t, float dt, float sigmaT, float t
 }
 
 // The loop ended early: `ending` (opaque, step cap) at t, when `cond` holds.
+// use: void volumeInspectStopped(bool cond, int ending, float t)
 void volumeInspectStopped(bool cond, int ending, float t) {
     if (cond && volumeInspectActive && volumeInspectStop < 0.0) {
         volumeInspectStop = float(ending);
