@@ -59,9 +59,14 @@ def test_a_compile_over_its_bound_is_retried_once_without_optimisation(capsys):
         assert not session.worker.optimising
         session.render(program, FrameSettings(16, 8))  # the same shader again: no new retry
         assert capsys.readouterr().err == ""
-        quick = program_from_string("void mainImage(out vec4 c, in vec2 f){ c = vec4(0.5); }")
+        quick = program_from_string("void mainImage(out vec4 c, in vec2 f){ c = vec4(0.5); }", "quick.glsl")
         assert session.render(quick, FrameSettings(2, 2)).image[0, 0, 0] == 0.5
-        assert session.worker.optimising  # another shader is compiled as usual again
+        # Another shader is compiled as usual again: optimisation is back on, or (on a machine
+        # so loaded that even this one took over the bound) it was first compiled optimised and
+        # retried on its own account.
+        err = capsys.readouterr().err
+        retried = "quick.glsl: compile took over 0.3 s; retried with LLVM optimisation off\n"
+        assert session.worker.optimising if err == "" else err == retried, err
     with Session() as reference:  # the same picture as compiled with optimisation
         np.testing.assert_allclose(image, reference.render(program, FrameSettings(8, 4)).image, atol=1e-4)
 
