@@ -21,12 +21,19 @@ from ..preprocess import Source
 from ..shadertoy import PROLOGUE, Program, check_main_image
 
 DEFINE = "RAY_INSPECT"
-HEADER_SLOTS = 3
+HEADER = ("rayInspectEnd", "rayInspectSettings", "rayInspectSteps")  # common/march.glsl's record
+HEADER_SLOTS = len(HEADER)
 DEFAULT_SLOTS = HEADER_SLOTS + 1024  # a page: the header and 1024 evaluations
 
-FOOTER = """
+
+def strip_footer(index: str, header: tuple[str, ...], sample: str) -> str:
+    """The strip's main(): it runs the inspected pixel's mainImage in every fragment of a strip of
+    RAY_INSPECT_SLOTS; slot k < len(header) writes header[k], and every later slot sets the
+    recorder's `index` to keep one sample (rayInspectFirst on) and writes `sample`."""
+    outputs = "\n                        : ".join(f"slot == {k} ? {value}" for k, value in enumerate(header))
+    return f"""
 #ifndef RAY_INSPECT_SLOTS
-#define RAY_INSPECT_SLOTS 1027
+#define RAY_INSPECT_SLOTS {DEFAULT_SLOTS}
 #endif
 #ifdef RAY_INSPECT_X
 const vec2 rayInspectPixel = vec2(float(RAY_INSPECT_X), float(RAY_INSPECT_Y));
@@ -36,18 +43,19 @@ uniform vec2 rayInspectPixel;
 uniform int rayInspectFirst;
 #endif
 void main( void )
-{
+{{
     int slot = int(gl_FragCoord.y) * int(iResolution.x) + int(gl_FragCoord.x);
     shadertoy_out_color = vec4(0.0);
     if (slot >= RAY_INSPECT_SLOTS) return;
-    rayInspectIndex = rayInspectFirst + slot - 3;
+    {index} = rayInspectFirst + slot - {len(header)};
     vec4 color = vec4(0.0, 0.0, 0.0, 1.0);
     mainImage( color, floor(rayInspectPixel) + 0.5 );
-    shadertoy_out_color = slot == 0 ? rayInspectEnd
-                        : slot == 1 ? rayInspectSettings
-                        : slot == 2 ? rayInspectSteps : rayInspectSample;
-}
+    shadertoy_out_color = {outputs} : {sample};
+}}
 """
+
+
+FOOTER = strip_footer("rayInspectIndex", HEADER, "rayInspectSample")
 
 
 def inspectable(source: Source) -> bool:

@@ -16,8 +16,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .strip import strip_footer
+
 DEFINE_TEXT = "volumeInspectSample"  # in a source preprocessed with RAY_INSPECT: a volume march records
-HEADER_SLOTS = 5
+# Slots 0-4: the end, the slab and the part marched, the totals, the settings, the colour.
+HEADER = ("volumeInspectEnd", "volumeInspectSpan", "volumeInspectTotals", "volumeInspectSettings", "color")
+HEADER_SLOTS = len(HEADER)
 # common/volume.glsl's VOLUME_END_* and the kinds of record.
 ENDS = {
     0: "miss",
@@ -31,32 +35,7 @@ ENDS = {
 }
 KINDS = {1: "step", 2: "coarse", 3: "empty"}
 
-FOOTER = """
-#ifndef RAY_INSPECT_SLOTS
-#define RAY_INSPECT_SLOTS 1027
-#endif
-#ifdef RAY_INSPECT_X
-const vec2 rayInspectPixel = vec2(float(RAY_INSPECT_X), float(RAY_INSPECT_Y));
-const int rayInspectFirst = RAY_INSPECT_FIRST;
-#else
-uniform vec2 rayInspectPixel;
-uniform int rayInspectFirst;
-#endif
-void main( void )
-{
-    int slot = int(gl_FragCoord.y) * int(iResolution.x) + int(gl_FragCoord.x);
-    shadertoy_out_color = vec4(0.0);
-    if (slot >= RAY_INSPECT_SLOTS) return;
-    volumeInspectIndex = rayInspectFirst + slot - 5;
-    vec4 color = vec4(0.0, 0.0, 0.0, 1.0);
-    mainImage( color, floor(rayInspectPixel) + 0.5 );
-    shadertoy_out_color = slot == 0 ? volumeInspectEnd
-                        : slot == 1 ? volumeInspectSpan
-                        : slot == 2 ? volumeInspectTotals
-                        : slot == 3 ? volumeInspectSettings
-                        : slot == 4 ? color : volumeInspectSample;
-}
-"""
+FOOTER = strip_footer("volumeInspectIndex", HEADER, "volumeInspectSample")
 
 
 @dataclass(frozen=True)
