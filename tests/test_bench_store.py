@@ -156,3 +156,24 @@ def test_the_report_from_stored_scenes_needs_one_stored(tmp_path, capsys):
     store.save_scene(fake_scene("plane"), tmp_path)
     assert cli_main(["bench", "--stored", "-o", str(tmp_path)]) == 0
     assert "| plane | quick | 8x8 | 2 |" in (tmp_path / "report.md").read_text()
+
+
+def test_docs_are_refused_when_a_scene_they_cover_has_no_stored_results(tmp_path, capsys, monkeypatch):
+    """A fresh results folder and `--scene plane --docs` would rewrite docs/bench.md's block from
+    plane alone: refused before anything runs, naming the missing scenes."""
+    from harness.bench import report, study
+    from harness.cli.main import main as cli_main
+
+    def no_run(**_kwargs):
+        raise AssertionError("the bench ran")
+
+    monkeypatch.setattr(study, "run_bench", no_run)  # were the check gone: no run, and
+    monkeypatch.setattr(report, "docs_dir", lambda: tmp_path / "docs")  # no write into docs/
+    out = tmp_path / "out"
+    assert cli_main(["bench", "--scene", "plane", "--docs", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "no stored results in" in err and "--scene spheres" in err and "--scene plane" not in err
+    store.save_scene(fake_scene("plane"), out)
+    assert cli_main(["bench", "--stored", "--docs", "-o", str(out)]) == 2
+    assert "--scene spheres" in capsys.readouterr().err
+    assert not (tmp_path / "docs").exists()

@@ -49,11 +49,32 @@ def bench_command(args) -> int:
         bench = BenchRun(False, "", args.repeats, [])
     else:
         select_scenes(args.scene)  # an unknown name is told before anything runs
+    if args.docs:
+        _check_docs_cover_every_scene(args.output, running=None if args.stored else args.scene)
+    if not args.stored:
         bench = run_bench(quick=args.quick, scenes=args.scene, repeats=args.repeats, progress=not args.quiet)
     write_outputs(bench, args.output, docs=args.docs)
     if not args.quiet and not args.stored:
         print(f"{len(bench.results)} settings in {bench.seconds:.0f} s: {args.output}/report.md")
     return 0
+
+
+def _check_docs_cover_every_scene(output, running: list[str] | None) -> None:
+    """docs/bench.md's block is written from every stored scene: refuse, before a run, a --docs that
+    would drop a scene because this results folder (a fresh clone's, say) has no file for it.
+    `running`: the scenes about to run ([] for all of them), None when none runs (--stored)."""
+    from ..bench.scenes import SCENE_BY_NAME
+    from ..bench.store import scene_file
+
+    ran = [] if running is None else running or list(SCENE_BY_NAME)
+    missing = [n for n in SCENE_BY_NAME if n not in ran and not scene_file(output, n).exists()]
+    if missing:
+        names = " ".join(f"--scene {n}" for n in missing)
+        raise UsageError(
+            f"--docs: docs/bench.md covers every scene, and {', '.join(missing)} "
+            f"{'has' if len(missing) == 1 else 'have'} no stored results in {output}/scenes; "
+            f"run them too ({names}), or leave out --docs"
+        )
 
 
 def bench_displacement_command(args) -> int:
