@@ -229,7 +229,7 @@ def _patched(code: str, patch: list[dict]) -> str:
 def test_a_figures_inspect_patch_makes_the_export_with_ray_inspect():
     from harness.export import export_shader
     from harness.glsl.lines import strip_comments
-    from harness.web.inspect_page import figure_inspect_patch, inspect_patch
+    from harness.web.inspect_page import figure_inspect, inspect_patch
 
     def code_lines(text):
         return [line.rstrip() for line in strip_comments(text).split("\n") if line.strip()]
@@ -237,7 +237,7 @@ def test_a_figures_inspect_patch_makes_the_export_with_ray_inspect():
     for defines in ({"VIEW": "0"}, {"VIEW": "4", "MARCHER": "3"}):
         plain = export_shader(CH02, defines).image
         instrumented = export_shader(CH02, {**defines, "RAY_INSPECT": "1"}).image
-        patch = figure_inspect_patch(CH02, defines, plain)
+        patch = figure_inspect(CH02, defines, plain)[0]
         assert "rayInspectSample" not in plain and any("rayInspectSample" in h["insert"] for h in patch)
         assert code_lines(_patched(plain, patch)) == code_lines(instrumented), defines
     with pytest.raises(ShaderError, match="not a patch"):

@@ -19,8 +19,7 @@ from ..graph.multipass import load_graph
 from ..graph.passes import Pass, PassGraph
 from ..render import FrameSettings
 from ..session import Session
-from .strip import DEFAULT_SLOTS, DEFINE, HEADER_SLOTS, inspect_defines, inspect_program
-from .volume import DEFINE_TEXT as VOLUME_TEXT
+from .strip import DEFAULT_SLOTS, DEFINE, HEADER_SLOTS, inspect_defines, inspect_program, recorded_kind
 from .volume import VolumeInspection
 
 # common/march.glsl's MARCHER_* values (5: common/segment.glsl's segment tracing), and its
@@ -187,8 +186,8 @@ def inspect_ray(
 def volume_marching(graph: PassGraph) -> bool:
     """Whether a pass of `graph` (loaded with RAY_INSPECT) holds a recording volume march and
     none a recording surface march."""
-    texts = [p.program.source.text for p in graph.passes]
-    return any(VOLUME_TEXT in t for t in texts) and not any("rayInspectSample" in t for t in texts)
+    kinds = {recorded_kind(p.program.source.text) for p in graph.passes}
+    return "volume" in kinds and "surface" not in kinds
 
 
 def _render_strip(

@@ -56,11 +56,22 @@ void main( void )
 
 
 FOOTER = strip_footer("rayInspectIndex", HEADER, "rayInspectSample")
+# Names only a recording march declares: common/march.glsl's marchers, common/volume.glsl's view march.
+SURFACE_RECORD = "rayInspectSample"
+VOLUME_RECORD = "volumeInspectSample"
+
+
+def recorded_kind(text: str) -> str:
+    """What a text preprocessed or exported with RAY_INSPECT records: "surface" (the marchers of
+    common/march.glsl), "volume" (common/volume.glsl's view march), or "" (nothing)."""
+    if SURFACE_RECORD in text:
+        return "surface"
+    return "volume" if VOLUME_RECORD in text else ""
 
 
 def inspectable(source: Source) -> bool:
     """Whether the shader marches with a common/march.glsl that records under RAY_INSPECT."""
-    return "rayInspectSample" in source.text
+    return recorded_kind(source.text) == "surface"
 
 
 def inspect_defines(pixel: tuple[int, int], first: int, slots: int) -> dict[str, str]:

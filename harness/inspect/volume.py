@@ -18,7 +18,6 @@ import numpy as np
 
 from .strip import strip_footer
 
-DEFINE_TEXT = "volumeInspectSample"  # in a source preprocessed with RAY_INSPECT: a volume march records
 # Slots 0-4: the end, the slab and the part marched, the totals, the settings, the colour.
 HEADER = ("volumeInspectEnd", "volumeInspectSpan", "volumeInspectTotals", "volumeInspectSettings", "color")
 HEADER_SLOTS = len(HEADER)

@@ -23,7 +23,7 @@ from ..preprocess import preprocess_string
 from ..render import FrameSettings
 from ..session import Session
 from . import volume
-from .strip import inspect_defines, inspect_program
+from .strip import VOLUME_RECORD, inspect_defines, inspect_program
 
 MAX_HALVES = 1 << 16
 # The Image that copies the strip's buffer: a main() of its own, since the Image's usual one sets
@@ -80,7 +80,7 @@ def inspect_volume(
         raise UsageError("--size: too small to hold the volume inspector's strip (needs 6 pixels)")
     per_page = slots - volume.HEADER_SLOTS
     probe = load_graph(shader, user | inspect_defines(pixel, 0, slots), include_dirs)
-    candidates = [i for i, p in enumerate(probe.passes) if volume.DEFINE_TEXT in p.program.source.text]
+    candidates = [i for i, p in enumerate(probe.passes) if VOLUME_RECORD in p.program.source.text]
     for index in candidates:
         data = _read(session, shader, settings, user | inspect_defines(pixel, 0, slots), include_dirs, index)
         header = data[: volume.HEADER_SLOTS]

@@ -63,7 +63,7 @@ class GalleryEntry:
     multipass: MultipassPage | None = None  # a multipass figure: its JSON export instead of `code`
     # the ray inspector's patch of `code` (harness.web.inspect_page), empty if it does not march
     inspect_patch: list[dict] = field(default_factory=list)
-    inspect_kind: str = "surface"  # what the march records: "surface" or "volume" (inspect_kind)
+    inspect_kind: str = "surface"  # what the march records: "surface" or "volume" (recorded_kind)
     inspect_pass: str = ""  # a multipass figure: the pass inspected (its channels, its code)
 
     @property

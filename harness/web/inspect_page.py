@@ -26,12 +26,11 @@ from ..export import export_shader
 from ..export.multipass import graph_tabs
 from ..glsl.lines import strip_comments
 from ..graph.multipass import load_graph
-from ..inspect.strip import DEFINE, FOOTER
-from ..inspect.volume import DEFINE_TEXT as VOLUME_TEXT
+from ..inspect.strip import DEFINE, FOOTER, recorded_kind
 from ..inspect.volume import FOOTER as VOLUME_FOOTER
 from ..preprocess import preprocess_file
 from .assets import static_text
-from .multipass_page import _strip_header
+from .multipass_page import strip_header
 
 
 def inspector_script() -> str:
@@ -55,14 +54,6 @@ def inspect_footer(kind: str = "surface") -> str:
     return VOLUME_FOOTER if kind == "volume" else FOOTER
 
 
-def inspect_kind(text: str) -> str:
-    """What a text preprocessed or exported with RAY_INSPECT records: "surface" (the marchers of
-    common/march.glsl), "volume" (common/volume.glsl's view march), or "" (nothing)."""
-    if "rayInspectSample" in text:
-        return "surface"
-    return "volume" if VOLUME_TEXT in text else ""
-
-
 def inspect_source(
     shader: str | Path,
     defines: Mapping[str, object] | None = None,
@@ -71,7 +62,7 @@ def inspect_source(
     """The text a page compiles with the strip's main(): the shader preprocessed with its defines
     and RAY_INSPECT (the prologue and main() are the runner's and the footer's)."""
     source = preprocess_file(shader, include_dirs, Defines.from_mapping(defines) | {DEFINE: "1"})
-    if not inspect_kind(source.text):
+    if not recorded_kind(source.text):
         raise ShaderError(f"{source.main_path}: nothing to inspect: it does not march with common/march.glsl")
     return source.text
 
@@ -86,18 +77,14 @@ def figure_marches(export_code: str) -> bool:
     return _MARCHES.search(strip_comments(export_code)) is not None
 
 
-def figure_inspect_patch(shader: str | Path, defines: Mapping[str, object], export_code: str) -> list[dict]:
-    """The patch that turns a live figure's export (`export_code`, exported with `defines`) into
-    the inspector's variant of it: the same export with RAY_INSPECT defined."""
-    return figure_inspect(shader, defines, export_code)[0]
-
-
 def figure_inspect(
     shader: str | Path, defines: Mapping[str, object], export_code: str
 ) -> tuple[list[dict], str]:
-    """The patch of figure_inspect_patch and what the figure's march records (inspect_kind)."""
+    """The patch that turns a live figure's export (`export_code`, exported with `defines`) into
+    the inspector's variant of it (the same export with RAY_INSPECT defined), and what the
+    figure's march records (harness.inspect.strip's recorded_kind)."""
     instrumented = export_shader(shader, Defines.from_mapping(defines) | {DEFINE: "1"}).image
-    kind = inspect_kind(instrumented)
+    kind = recorded_kind(instrumented)
     if not kind:
         raise ShaderError(f"{shader}: nothing to inspect: it does not march with common/march.glsl")
     return inspect_patch(export_code, instrumented), kind
@@ -148,7 +135,7 @@ def multipass_inspect(
         plain = next((rp["code"] for rp in page_passes if rp["name"] == name), None)
         if plain is None:
             continue
-        instrumented = f"#define {DEFINE} 1\n" + _strip_header(tabs[name].code, lines)
+        instrumented = f"#define {DEFINE} 1\n" + strip_header(tabs[name].code, lines)
         return inspect_patch(plain, instrumented), "volume", name, instrumented
     return None
 

@@ -43,7 +43,8 @@ class MultipassPage:
     guards: dict[str, str]
 
 
-def _strip_header(code: str, lines: list[str]) -> str:
+def strip_header(code: str, lines: list[str]) -> str:
+    """`code` without the `-D` lines `lines` an export put in front of it (where it has them)."""
     parts = code.split("\n")
     if parts[: len(lines)] == lines:
         parts = parts[len(lines) :]
@@ -58,7 +59,7 @@ def multipass_page(shader_json: dict, defines: Mapping[str, str]) -> MultipassPa
     guards: dict[str, str] = {}
     knobs: list[KnobValue] = []
     for rp in passes:
-        rp["code"] = _strip_header(rp["code"], lines)
+        rp["code"] = strip_header(rp["code"], lines)
     for rp in passes:
         for m in _GUARD.finditer(rp["code"]):
             name, again, default, trailing = m.groups()

@@ -30,9 +30,10 @@ from ..errors import HarnessError, ShaderError
 from ..export import export_folder_json, export_source
 from ..files import file_stamps
 from ..graph.shader_folder import is_shader_folder, load_folder
+from ..inspect.strip import recorded_kind
 from ..preprocess import preprocess_file
 from ..shadertoy import PROLOGUE
-from .inspect_page import inspect_footer, inspect_kind, inspect_source, multipass_inspect
+from .inspect_page import inspect_footer, inspect_source, multipass_inspect
 from .multipass_page import MultipassPage, multipass_page
 from .serve_page import page_html
 
@@ -50,7 +51,7 @@ class Build:
     error: str = ""
     multipass: MultipassPage | None = None
     inspect: str = ""  # the shader preprocessed with RAY_INSPECT, for the ray panel ("" if it does not march)
-    inspect_kind: str = "surface"  # what it records: "surface" or "volume" (harness.web.inspect_page)
+    inspect_kind: str = "surface"  # what it records: "surface" or "volume" (recorded_kind)
     inspect_pass: str = ""  # a multipass build: the pass `inspect` is the code of (after Common)
     # glslangValidator's word on the export, for the terminal (the page shows WebGL's own): so a
     # compile error is seen where the command runs too; "" when it compiles or glslang is absent.
@@ -117,7 +118,7 @@ def build(
         inspect = inspect_source(shader, defines, include_dirs)
     except ShaderError:  # nothing the library's marchers record: no ray panel
         inspect = ""
-    kind = inspect_kind(inspect)
+    kind = recorded_kind(inspect)
     build = Build(version, export.image, knobs, origins, inspect=inspect, inspect_kind=kind or "surface",
                   compile_log=_compile_log(export))  # fmt: skip
     return build, source.paths
