@@ -139,12 +139,11 @@ def record_count(header: np.ndarray) -> int:
     return int(header[0][3])
 
 
-def decode(shader, pixel, settings, pass_name, header, halves, truncated) -> VolumeInspection | None:
-    """The inspection from the strip's header and record halves; None where no volume march ran."""
+def decode(shader, pixel, settings, pass_name, header, halves, truncated) -> VolumeInspection:
+    """The inspection from the strip's header and record halves, of a pixel whose march ran (its
+    ending, slot 0's y, is not -1)."""
     end_row, span, totals, marches_row, colour = header
     ending = int(end_row[1])
-    if ending < 0:
-        return None
     steps: list[VolumeStep] = []
     taps_before = 0.0
     for k in range(record_count(header)):

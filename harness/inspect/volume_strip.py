@@ -99,11 +99,8 @@ def inspect_volume(
         name = probe.passes[index].name
         if probe.fixed_step:  # a multipass shader runs at iTime = frame / fps
             settings = replace(settings, time=settings.frame / DEFAULT_FPS)
-        result = volume.decode(
-            shader, pixel, settings, name, header, np.concatenate(halves)[:needed], truncated
-        )
-        if result is not None:
-            return result
+        records = np.concatenate(halves)[:needed]
+        return volume.decode(shader, pixel, settings, name, header, records, truncated)
     raise ShaderError(
         f"{shader}: pixel {pixel[0]} {pixel[1]} ran no volume march (a plot view such as CLOUD_OUTPUT 8, "
         "or a pass that does not march there); pick a pixel or a view that marches"
