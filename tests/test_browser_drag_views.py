@@ -69,13 +69,20 @@ def errors_of(messages):
     return [m for m in messages if m.startswith(("error", "pageerror", "http", "requestfailed"))]
 
 
+def shown_at_rest(page, session, fig, hint):
+    """The figure's picture before any drag, after checking its hint and that it is the
+    harness's render at iMouse 0."""
+    assert page.evaluate(HINT, fig.name) == hint
+    at_rest = canvas_image(page, fig.name)
+    assert compare_images(at_rest, harness(session, fig), PAGE_TOLERANCE).ok
+    return at_rest
+
+
 def test_chapter_1_orbits_with_a_drag(served_book, browser, session):
     fig = FIGURES["ch01-traced-spheres"]
     page, messages = open_figure(browser, served_book + "02-ray-tracing-vs-ray-marching.html", fig.name)
     try:
-        assert page.evaluate(HINT, fig.name) == "drag to orbit"
-        at_rest = canvas_image(page, fig.name)
-        assert compare_images(at_rest, harness(session, fig), PAGE_TOLERANCE).ok
+        at_rest = shown_at_rest(page, session, fig, "drag to orbit")
         mouse = drag(page, fig.name, (48, 20), (62, 34))
         assert mouse[2] < 0 and mouse[0] > -mouse[2]  # released, dragged to the right
         turned = canvas_image(page, fig.name)
@@ -90,9 +97,7 @@ def test_the_temporal_clouds_turn_and_start_their_accumulation_again(served_book
     fig = FIGURES["ch04-temporal-clouds"]
     page, messages = open_figure(browser, served_book + "04-clouds.html", fig.name)
     try:
-        assert page.evaluate(HINT, fig.name) == "drag to look around; click a pixel to see its ray"
-        at_rest = canvas_image(page, fig.name)
-        assert compare_images(at_rest, harness(session, fig), PAGE_TOLERANCE).ok
+        at_rest = shown_at_rest(page, session, fig, "drag to look around; click a pixel to see its ray")
         # the button held: every frame a whole short march of the turned view
         held = drag(page, fig.name, (48, 20), (66, 30), release=False)
         assert held[2] > 0
