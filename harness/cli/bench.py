@@ -41,9 +41,11 @@ def bench_command(args) -> int:
     if args.stored:  # no run: the report (and docs) from the scenes stored under --output
         if args.scene or args.quick:
             raise UsageError("--stored runs no scene: it takes neither --scene nor --quick")
-        from ..bench.store import load_all
+        from ..bench.scenes import SCENE_BY_NAME
+        from ..bench.store import scene_file
 
-        if not load_all(args.output):
+        # the files only: write_outputs loads them (each load preprocesses its shader for the hash)
+        if not any(scene_file(args.output, n).is_file() for n in SCENE_BY_NAME):
             where = f"{args.output}/scenes"
             raise UsageError(f"--stored: no scene is stored in {where}; run `raymarch bench` first")
         bench = BenchRun(False, "", args.repeats, [])
@@ -67,7 +69,7 @@ def _check_docs_cover_every_scene(output, running: list[str] | None) -> None:
     from ..bench.store import scene_file
 
     ran = [] if running is None else running or list(SCENE_BY_NAME)
-    missing = [n for n in SCENE_BY_NAME if n not in ran and not scene_file(output, n).exists()]
+    missing = [n for n in SCENE_BY_NAME if n not in ran and not scene_file(output, n).is_file()]
     if missing:
         names = " ".join(f"--scene {n}" for n in missing)
         raise UsageError(
